@@ -1,0 +1,7 @@
+//! regusc: the ReGuS language toolchain.
+#![forbid(unsafe_code)]
+
+pub mod ast;
+pub mod diag;
+pub mod domain;
+pub mod span;
