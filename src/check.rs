@@ -1,0 +1,729 @@
+//! Names, arities, object types and procedure structure: from loaded modules to a runnable
+//! [`Program`].
+//!
+//! **Architecture invariant:** checking never stops at the first problem; it returns every diagnostic
+//! of the program in one pass, and a program is built only when there is no error.
+
+use crate::ast::{self, CondKind, Item, StmtKind};
+use crate::diag::{did_you_mean, Diagnostic, IntoDiagnostic};
+use crate::domain::{DomainInfo, Id};
+use crate::ir::{self, Arg, Args, Node, Program, MAX_ARGS};
+use crate::resolve::{find_domain, LoadedModule};
+use crate::span::Span;
+use std::collections::HashMap;
+
+/// Procedures may call each other at most this deep.
+pub const MAX_CALL_DEPTH: usize = 16;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Place {
+    Statement,
+    Condition,
+}
+
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum CheckError {
+    #[error("unknown name")]
+    UnknownCallable { name: String, span: Span, place: Place, suggestion: Option<String> },
+    #[error("unknown object")]
+    UnknownObject { name: String, span: Span, suggestion: Option<String>, objects: Vec<String> },
+    #[error("unknown type")]
+    UnknownType { name: String, span: Span, suggestion: Option<String> },
+    #[error("duplicate definition")]
+    Duplicate { what: &'static str, name: String, span: Span, first: Span },
+    #[error("recursion")]
+    Recursion { chain: Vec<String>, span: Span },
+    #[error("no domain")]
+    NoDomain { span: Span },
+    #[error("conflicting domains")]
+    ConflictingDomains { first: String, second: String, span: Span },
+    #[error("declaration outside a domain module")]
+    DeclOutsideDomain { span: Span },
+    #[error("statement in a library module")]
+    StmtInLibrary { module: String, span: Span },
+    #[error("call chain too deep")]
+    CallTooDeep { name: String, span: Span },
+    #[error("missing parameter type")]
+    MissingParamType { name: String, span: Span, types: Vec<String> },
+    #[error("wrong number of arguments")]
+    Arity { what: &'static str, name: String, expected: usize, found: usize, span: Span, decl: Span },
+    #[error("wrong object type")]
+    WrongType { arg: String, expected: String, found: String, callee: String, span: Span },
+    #[error("not a predicate")]
+    NotAPredicate { name: String, what: &'static str, span: Span },
+    #[error("not a statement")]
+    NotAStatement { name: String, span: Span },
+    #[error("bad annotation")]
+    BadAnnotation { span: Span },
+    #[error("declared but not implemented")]
+    NotImplemented { what: &'static str, name: String, domain: &'static str, span: Span },
+    #[error("hole outside a sketch")]
+    HoleOutsideSketch { span: Span },
+    #[error("too many parameters")]
+    TooManyParams { span: Span },
+    #[error("unknown domain")]
+    UnknownDomain { name: String, span: Span },
+}
+
+fn quote_list(items: &[String]) -> String {
+    items.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+}
+
+impl IntoDiagnostic for CheckError {
+    fn into_diagnostic(self) -> Diagnostic {
+        use CheckError::*;
+        match self {
+            UnknownCallable { name, span, place, suggestion } => {
+                let (code, what) = match place {
+                    Place::Statement => ("E0101", "skill or procedure"),
+                    Place::Condition => ("E0102", "predicate"),
+                };
+                Diagnostic::error(code, format!("unknown {what} `{name}`"))
+                    .with_label(span, format!("no {what} is called `{name}`"))
+                    .maybe_hint(suggestion.map(|s| format!("did you mean `{s}`?")))
+            }
+            UnknownObject { name, span, suggestion, objects } => {
+                let d = Diagnostic::error("E0103", format!("unknown object `{name}`"))
+                    .with_label(span, "not an object of the domain nor a parameter");
+                match suggestion {
+                    Some(s) => d.with_hint(format!("did you mean `{s}`?")),
+                    None if !objects.is_empty() => d.with_hint(format!("the objects are {}", quote_list(&objects))),
+                    None => d,
+                }
+            }
+            UnknownType { name, span, suggestion } => Diagnostic::error("E0104", format!("unknown type `{name}`"))
+                .with_label(span, "no such object type")
+                .maybe_hint(suggestion.map(|s| format!("did you mean `{s}`?"))),
+            Duplicate { what, name, span, first } => {
+                Diagnostic::error("E0107", format!("{what} `{name}` is defined more than once"))
+                    .with_label(span, "defined again here")
+                    .with_secondary(first, "first defined here")
+                    .with_hint("rename one of them")
+            }
+            Recursion { chain, span } => Diagnostic::error(
+                "E0108",
+                format!("procedure `{}` is recursive", chain.first().cloned().unwrap_or_default()),
+            )
+            .with_label(span, "this call leads back to the procedure it stands in")
+            .with_note(format!("call chain: {}", chain.join(" -> ")))
+            .with_hint("procedures are macros over skills and cannot recurse; use a `while` loop"),
+            NoDomain { span } => Diagnostic::error("E0109", "no domain is in scope")
+                .with_label(span, "this needs the skills and predicates of a domain")
+                .with_hint(format!(
+                    "pass `--env {}` or start the file with `import {};`",
+                    crate::resolve::domains().first().map_or("karel", |d| d.name),
+                    crate::resolve::domains().first().map_or("karel", |d| d.name)
+                )),
+            ConflictingDomains { first, second, span } => {
+                Diagnostic::error("E0110", format!("the program uses two domains, `{first}` and `{second}`"))
+                    .with_label(span, format!("`{second}` is brought in here"))
+                    .with_hint("a program runs in one domain; remove one of them")
+            }
+            DeclOutsideDomain { span } => {
+                Diagnostic::error("E0111", "types, objects, predicates and skills are declared only in domain modules")
+                    .with_label(span, "declaration in a file without `domain NAME;`")
+                    .with_hint("write procedures with `def`; the host provides skills and predicates")
+            }
+            StmtInLibrary { module, span } => {
+                Diagnostic::error("E0112", format!("library module `{module}` has top-level statements"))
+                    .with_label(span, "a statement outside any procedure")
+                    .with_hint("a library module may only define procedures; wrap this in a `def`")
+            }
+            CallTooDeep { name, span } => Diagnostic::error(
+                "E0113",
+                format!("procedure calls nest more than {MAX_CALL_DEPTH} deep"),
+            )
+            .with_label(span, format!("`{name}` starts a call chain that is too deep"))
+            .with_hint("flatten the chain of procedures"),
+            MissingParamType { name, span, types } => {
+                Diagnostic::error("E0115", format!("parameter `{name}` has no type"))
+                    .with_label(span, "write `name: type`")
+                    .with_hint(if types.is_empty() {
+                        "parameters are objects of a type of the domain".to_string()
+                    } else {
+                        format!("the object types are {}", quote_list(&types))
+                    })
+            }
+            Arity { what, name, expected, found, span, decl } => Diagnostic::error(
+                "E0201",
+                format!("{what} `{name}` takes {expected} argument{}, but {found} {} given", if expected == 1 { "" } else { "s" }, if found == 1 { "was" } else { "were" }),
+            )
+            .with_label(span, format!("expected {expected}, found {found}"))
+            .with_secondary(decl, "declared here"),
+            WrongType { arg, expected, found, callee, span } => {
+                Diagnostic::error("E0202", format!("`{callee}` expects an object of type `{expected}`, but `{arg}` is of type `{found}`"))
+                    .with_label(span, format!("this is a `{found}`"))
+                    .with_hint(format!("pass an object of type `{expected}`"))
+            }
+            NotAPredicate { name, what, span } => Diagnostic::error("E0203", format!("{what} `{name}` used as a condition"))
+                .with_label(span, format!("a {what} acts; it has no truth value"))
+                .with_hint("conditions are predicates, `not`, `and`, `or`"),
+            NotAStatement { name, span } => Diagnostic::error("E0204", format!("predicate `{name}` used as a statement"))
+                .with_label(span, "a predicate only observes the state")
+                .with_hint(format!("use it in a condition: `if ({name}(...)) {{ ... }}`")),
+            BadAnnotation { span } => Diagnostic::error("E0207", "an annotation must be `true`, `false` or a conjunction of predicate literals")
+                .with_label(span, "not a conjunction of literals")
+                .with_hint("write literals joined by `and`, such as `frontIsClear() and not present(marker)`"),
+            NotImplemented { what, name, domain, span } => Diagnostic::error(
+                "E0208",
+                format!("{what} `{name}` is declared but the `{domain}` host does not implement it"),
+            )
+            .with_label(span, "no implementation")
+            .with_hint("declare only what the host provides"),
+            HoleOutsideSketch { span } => Diagnostic::error("E0210", "a hole `??` can only stand in a sketch")
+                .with_label(span, "hole in a program")
+                .with_hint("fill the hole, or pass the file to `regusc synth --sketch`"),
+            TooManyParams { span } => Diagnostic::error("E0211", format!("more than {MAX_ARGS} parameters or arguments"))
+                .with_label(span, "too many")
+                .with_hint("split the procedure"),
+            UnknownDomain { name, span } => Diagnostic::error("E0117", format!("unknown domain `{name}`"))
+                .with_label(span, "this build of regusc has no such domain")
+                .with_hint(format!(
+                    "the domains are {}",
+                    quote_list(&crate::resolve::domains().iter().map(|d| d.name.to_string()).collect::<Vec<_>>())
+                )),
+        }
+    }
+}
+
+/// What to build.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CheckOptions {
+    /// Accept `??` holes (for `synth --sketch`).
+    pub sketch: bool,
+    /// Keep `@pre`/`@post` in the program so that the interpreter checks them.
+    pub keep_annotations: bool,
+}
+
+struct Sig {
+    params: Vec<String>, // types
+    host: Id,
+    span: Span,
+}
+
+struct ProcInfo {
+    params: Vec<(String, String)>,
+    index: u32,
+    span: Span,
+}
+
+enum Callable {
+    Pred,
+    Skill,
+    Proc,
+}
+
+struct Scope {
+    types: HashMap<String, Span>,
+    objects: HashMap<String, (String, Id, Span)>,
+    preds: HashMap<String, Sig>,
+    skills: HashMap<String, Sig>,
+    procs: HashMap<String, ProcInfo>,
+}
+
+impl Scope {
+    fn kind(&self, name: &str) -> Option<Callable> {
+        if self.preds.contains_key(name) {
+            Some(Callable::Pred)
+        } else if self.skills.contains_key(name) {
+            Some(Callable::Skill)
+        } else if self.procs.contains_key(name) {
+            Some(Callable::Proc)
+        } else {
+            None
+        }
+    }
+}
+
+struct Checker<'a> {
+    errors: Vec<CheckError>,
+    scope: Scope,
+    opts: CheckOptions,
+    domain: Option<&'static DomainInfo>,
+    /// Parameters of the procedure being checked: name → (index, type).
+    params: Vec<(String, String)>,
+    /// Calls made by the procedure being checked: (callee index, span).
+    calls: Vec<(u32, Span)>,
+    _m: std::marker::PhantomData<&'a ()>,
+}
+
+/// Check loaded modules against a domain. `env` is the domain named by `--env`, if any.
+pub fn check(modules: &[LoadedModule], env: Option<&'static DomainInfo>, env_span: Span, opts: CheckOptions) -> (Option<Program>, Vec<Diagnostic>) {
+    let mut c = Checker {
+        errors: Vec::new(),
+        scope: Scope {
+            types: HashMap::new(),
+            objects: HashMap::new(),
+            preds: HashMap::new(),
+            skills: HashMap::new(),
+            procs: HashMap::new(),
+        },
+        opts,
+        domain: env,
+        params: Vec::new(),
+        calls: Vec::new(),
+        _m: std::marker::PhantomData,
+    };
+    // 1. The domain: from --env and from the modules that declare one; they must agree.
+    for m in modules {
+        for item in &m.ast.items {
+            if let Item::Domain(name, span) = item {
+                match find_domain(&name.name) {
+                    None => c.errors.push(CheckError::UnknownDomain { name: name.name.clone(), span: name.span }),
+                    Some(d) => match c.domain {
+                        Some(prev) if prev.name != d.name => c.errors.push(CheckError::ConflictingDomains {
+                            first: prev.name.to_string(),
+                            second: d.name.to_string(),
+                            span: *span,
+                        }),
+                        _ => c.domain = Some(d),
+                    },
+                }
+            }
+        }
+    }
+    let _ = env_span;
+    // 2. Declarations (only in domain modules), then procedure signatures from every module.
+    for m in modules {
+        let is_domain = m.ast.items.iter().any(|i| matches!(i, Item::Domain(..)));
+        for item in &m.ast.items {
+            match item {
+                Item::Type(..) | Item::Object { .. } | Item::Pred(_) | Item::Skill(_) if !is_domain => {
+                    c.errors.push(CheckError::DeclOutsideDomain { span: item.span() });
+                }
+                _ => {}
+            }
+        }
+        if is_domain {
+            c.declare_domain(m);
+        }
+    }
+    let mut defs: Vec<&ast::Def> = Vec::new();
+    for m in modules {
+        for item in &m.ast.items {
+            if let Item::Def(d) = item {
+                c.declare_proc(d, defs.len() as u32);
+                if c.scope.procs.get(&d.name.name).map(|p| p.index) == Some(defs.len() as u32) {
+                    defs.push(d);
+                }
+            }
+            if let Item::Stmt(s) = item {
+                if !m.is_main {
+                    c.errors.push(CheckError::StmtInLibrary { module: m.name.clone(), span: s.span });
+                }
+            }
+        }
+    }
+    // 3. Bodies.
+    let mut procs = Vec::with_capacity(defs.len());
+    let mut call_graph: Vec<Vec<(u32, Span)>> = Vec::with_capacity(defs.len());
+    for d in &defs {
+        c.params = d
+            .params
+            .iter()
+            .map(|p| (p.name.name.clone(), p.ty.as_ref().map(|t| t.name.clone()).unwrap_or_default()))
+            .collect();
+        c.calls.clear();
+        let body = c.block(&d.body);
+        call_graph.push(std::mem::take(&mut c.calls));
+        procs.push(ir::Proc {
+            name: d.name.name.clone(),
+            params: c.params.clone(),
+            body,
+            span: d.span,
+        });
+    }
+    c.params.clear();
+    let mut body = Vec::new();
+    if let Some(main) = modules.first() {
+        for item in &main.ast.items {
+            if let Item::Stmt(s) = item {
+                if let Some(n) = c.stmt(s) {
+                    body.push(n);
+                }
+            }
+        }
+    }
+    // 4. No recursion, bounded call depth.
+    c.check_calls(&defs, &call_graph);
+    let diags: Vec<Diagnostic> = c.errors.into_iter().map(IntoDiagnostic::into_diagnostic).collect();
+    let program = match c.domain {
+        Some(domain) if !crate::diag::has_errors(&diags) => Some(Program { domain, procs, body }),
+        _ => None,
+    };
+    (program, diags)
+}
+
+impl Checker<'_> {
+    fn declare_domain(&mut self, m: &LoadedModule) {
+        let info = m.ast.items.iter().find_map(|i| match i {
+            Item::Domain(n, _) => find_domain(&n.name),
+            _ => None,
+        });
+        for item in &m.ast.items {
+            match item {
+                Item::Type(name, _) => {
+                    if let Some(first) = self.scope.types.get(&name.name) {
+                        self.errors.push(CheckError::Duplicate { what: "type", name: name.name.clone(), span: name.span, first: *first });
+                    } else {
+                        self.scope.types.insert(name.name.clone(), name.span);
+                    }
+                }
+                _ => {}
+            }
+        }
+        for item in &m.ast.items {
+            match item {
+                Item::Object { name, ty, .. } => {
+                    self.known_type(ty);
+                    let host = info.and_then(|d| d.object_id(&name.name));
+                    if host.is_none() {
+                        self.errors.push(CheckError::NotImplemented { what: "object", name: name.name.clone(), domain: info.map_or("?", |d| d.name), span: name.span });
+                    }
+                    if let Some((_, _, first)) = self.scope.objects.get(&name.name) {
+                        self.errors.push(CheckError::Duplicate { what: "object", name: name.name.clone(), span: name.span, first: *first });
+                    } else {
+                        self.scope.objects.insert(name.name.clone(), (ty.name.clone(), host.unwrap_or(0), name.span));
+                    }
+                }
+                Item::Pred(sig) | Item::Skill(sig) => {
+                    let is_pred = matches!(item, Item::Pred(_));
+                    let what = if is_pred { "predicate" } else { "skill" };
+                    let host = info.and_then(|d| if is_pred { d.predicate_id(&sig.name.name) } else { d.skill_id(&sig.name.name) });
+                    if host.is_none() {
+                        self.errors.push(CheckError::NotImplemented { what, name: sig.name.name.clone(), domain: info.map_or("?", |d| d.name), span: sig.name.span });
+                    }
+                    let params = self.param_types(&sig.params, sig.span);
+                    if let Some(first) = self.first_definition(&sig.name.name) {
+                        self.errors.push(CheckError::Duplicate { what, name: sig.name.name.clone(), span: sig.name.span, first });
+                        continue;
+                    }
+                    let s = Sig { params, host: host.unwrap_or(0), span: sig.span };
+                    if is_pred {
+                        self.scope.preds.insert(sig.name.name.clone(), s);
+                    } else {
+                        self.scope.skills.insert(sig.name.name.clone(), s);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+
+    fn first_definition(&self, name: &str) -> Option<Span> {
+        self.scope
+            .preds
+            .get(name)
+            .map(|s| s.span)
+            .or_else(|| self.scope.skills.get(name).map(|s| s.span))
+            .or_else(|| self.scope.procs.get(name).map(|p| p.span))
+    }
+
+    fn known_type(&mut self, ty: &ast::Ident) -> bool {
+        if self.scope.types.contains_key(&ty.name) {
+            return true;
+        }
+        let suggestion = did_you_mean(&ty.name, self.scope.types.keys().map(String::as_str)).map(str::to_string);
+        self.errors.push(CheckError::UnknownType { name: ty.name.clone(), span: ty.span, suggestion });
+        false
+    }
+
+    fn param_types(&mut self, params: &[ast::Param], span: Span) -> Vec<String> {
+        if params.len() > MAX_ARGS {
+            self.errors.push(CheckError::TooManyParams { span });
+        }
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        let mut out = Vec::new();
+        for p in params {
+            if let Some(first) = seen.get(p.name.name.as_str()) {
+                self.errors.push(CheckError::Duplicate { what: "parameter", name: p.name.name.clone(), span: p.name.span, first: *first });
+            }
+            seen.insert(&p.name.name, p.name.span);
+            match &p.ty {
+                Some(t) => {
+                    self.known_type(t);
+                    out.push(t.name.clone());
+                }
+                None => {
+                    let mut types: Vec<String> = self.scope.types.keys().cloned().collect();
+                    types.sort();
+                    self.errors.push(CheckError::MissingParamType { name: p.name.name.clone(), span: p.span, types });
+                    out.push(String::new());
+                }
+            }
+        }
+        out
+    }
+
+    fn declare_proc(&mut self, d: &ast::Def, index: u32) {
+        let types = self.param_types(&d.params, d.name.span);
+        if let Some(first) = self.first_definition(&d.name.name) {
+            self.errors.push(CheckError::Duplicate { what: "procedure", name: d.name.name.clone(), span: d.name.span, first });
+            return;
+        }
+        let params = d.params.iter().zip(types).map(|(p, t)| (p.name.name.clone(), t)).collect();
+        self.scope.procs.insert(d.name.name.clone(), ProcInfo { params, index, span: d.name.span });
+    }
+
+    fn no_domain(&mut self, span: Span) {
+        if self.domain.is_none() && !self.errors.iter().any(|e| matches!(e, CheckError::NoDomain { .. })) {
+            self.errors.push(CheckError::NoDomain { span });
+        }
+    }
+
+    fn block(&mut self, b: &ast::Block) -> Vec<Node> {
+        b.stmts.iter().filter_map(|s| self.stmt(s)).collect()
+    }
+
+    fn stmt(&mut self, s: &ast::Stmt) -> Option<Node> {
+        let node = match &s.kind {
+            StmtKind::While { cond, body } => {
+                let cond = self.cond(cond);
+                let body = self.block(body);
+                Some(Node::While { cond: cond?, body, span: s.span })
+            }
+            StmtKind::If { arms, otherwise } => {
+                let mut out = Vec::new();
+                let mut ok = true;
+                for (c, b) in arms {
+                    let c = self.cond(c);
+                    let b = self.block(b);
+                    match c {
+                        Some(c) => out.push((c, b)),
+                        None => ok = false,
+                    }
+                }
+                let otherwise = otherwise.as_ref().map(|b| self.block(b)).unwrap_or_default();
+                ok.then_some(Node::If { arms: out, otherwise, span: s.span })
+            }
+            StmtKind::Call(call) => self.call_stmt(call),
+            StmtKind::Skip => Some(Node::Skip { span: s.span }),
+            StmtKind::Return => Some(Node::Return { span: s.span }),
+            StmtKind::Hole(name) => {
+                if self.opts.sketch {
+                    Some(Node::Hole { name: name.as_ref().map(|n| n.name.clone()), span: s.span })
+                } else {
+                    self.errors.push(CheckError::HoleOutsideSketch { span: s.span });
+                    None
+                }
+            }
+        };
+        let mut pre = Vec::new();
+        let mut post = Vec::new();
+        for a in &s.annotations {
+            if !is_literal_conjunction(&a.cond) {
+                self.errors.push(CheckError::BadAnnotation { span: a.cond.span });
+                continue;
+            }
+            if let Some(c) = self.cond(&a.cond) {
+                match a.kind {
+                    ast::AnnotationKind::Pre => pre.push((c, a.span)),
+                    ast::AnnotationKind::Post => post.push((c, a.span)),
+                }
+            }
+        }
+        let node = node?;
+        if self.opts.keep_annotations && (!pre.is_empty() || !post.is_empty()) {
+            Some(Node::Checked { pre, post, node: Box::new(node) })
+        } else {
+            Some(node)
+        }
+    }
+
+    fn call_stmt(&mut self, call: &ast::Call) -> Option<Node> {
+        let name = call.name.name.as_str();
+        match self.scope.kind(name) {
+            Some(Callable::Skill) => {
+                let (types, host, decl) = {
+                    let s = &self.scope.skills[name];
+                    (s.params.clone(), s.host, s.span)
+                };
+                let args = self.args(call, "skill", &types, decl)?;
+                Some(Node::Skill { id: host, args, span: call.span })
+            }
+            Some(Callable::Proc) => {
+                let (types, index, decl): (Vec<String>, u32, Span) = {
+                    let p = &self.scope.procs[name];
+                    (p.params.iter().map(|(_, t)| t.clone()).collect(), p.index, p.span)
+                };
+                let args = self.args(call, "procedure", &types, decl)?;
+                self.calls.push((index, call.span));
+                Some(Node::Call { proc: index, args, span: call.span })
+            }
+            Some(Callable::Pred) => {
+                self.errors.push(CheckError::NotAStatement { name: name.to_string(), span: call.name.span });
+                None
+            }
+            None => {
+                self.no_domain(call.span);
+                if self.domain.is_none() && self.scope.procs.is_empty() {
+                    return None;
+                }
+                let candidates = self.scope.skills.keys().chain(self.scope.procs.keys()).map(String::as_str);
+                let suggestion = did_you_mean(name, candidates).map(str::to_string);
+                self.errors.push(CheckError::UnknownCallable { name: name.to_string(), span: call.name.span, place: Place::Statement, suggestion });
+                None
+            }
+        }
+    }
+
+    fn args(&mut self, call: &ast::Call, what: &'static str, types: &[String], decl: Span) -> Option<Args> {
+        if call.args.len() != types.len() {
+            self.errors.push(CheckError::Arity {
+                what,
+                name: call.name.name.clone(),
+                expected: types.len(),
+                found: call.args.len(),
+                span: call.span,
+                decl,
+            });
+            // Still check the names that are there.
+        }
+        let mut out = Vec::new();
+        let mut ok = call.args.len() == types.len();
+        for (i, a) in call.args.iter().enumerate() {
+            let found = if let Some(pi) = self.params.iter().position(|(n, _)| *n == a.name) {
+                Some((Arg::param(pi), self.params[pi].1.clone()))
+            } else if let Some((ty, host, _)) = self.scope.objects.get(&a.name) {
+                Some((Arg::object(*host), ty.clone()))
+            } else {
+                let candidates = self.params.iter().map(|(n, _)| n.as_str()).chain(self.scope.objects.keys().map(String::as_str));
+                let suggestion = did_you_mean(&a.name, candidates).map(str::to_string);
+                let mut objects: Vec<String> = self.scope.objects.keys().cloned().chain(self.params.iter().map(|(n, _)| n.clone())).collect();
+                objects.sort();
+                self.errors.push(CheckError::UnknownObject { name: a.name.clone(), span: a.span, suggestion, objects });
+                ok = false;
+                None
+            };
+            if let (Some((arg, ty)), Some(want)) = (found, types.get(i)) {
+                if !ty.is_empty() && !want.is_empty() && ty != *want {
+                    self.errors.push(CheckError::WrongType {
+                        arg: a.name.clone(),
+                        expected: want.clone(),
+                        found: ty,
+                        callee: call.name.name.clone(),
+                        span: a.span,
+                    });
+                    ok = false;
+                }
+                out.push(arg);
+            }
+        }
+        if out.len() > MAX_ARGS {
+            self.errors.push(CheckError::TooManyParams { span: call.span });
+            return None;
+        }
+        ok.then(|| Args::new(&out))
+    }
+
+    fn cond(&mut self, c: &ast::Cond) -> Option<ir::Cond> {
+        match &c.kind {
+            CondKind::Bool(b) => Some(ir::Cond::Const(*b)),
+            CondKind::Not(inner) => self.cond(inner).map(|i| ir::Cond::Not(Box::new(i))),
+            CondKind::And(parts) | CondKind::Or(parts) => {
+                let conds: Vec<Option<ir::Cond>> = parts.iter().map(|p| self.cond(p)).collect();
+                let conds: Option<Vec<ir::Cond>> = conds.into_iter().collect();
+                let conds = conds?;
+                Some(if matches!(c.kind, CondKind::And(_)) { ir::Cond::And(conds) } else { ir::Cond::Or(conds) })
+            }
+            CondKind::Pred(call) => {
+                let name = call.name.name.as_str();
+                match self.scope.kind(name) {
+                    Some(Callable::Pred) => {
+                        let (types, host, decl) = {
+                            let s = &self.scope.preds[name];
+                            (s.params.clone(), s.host, s.span)
+                        };
+                        let args = self.args(call, "predicate", &types, decl)?;
+                        Some(ir::Cond::Pred { id: host, args })
+                    }
+                    Some(Callable::Skill) => {
+                        self.errors.push(CheckError::NotAPredicate { name: name.to_string(), what: "skill", span: call.name.span });
+                        None
+                    }
+                    Some(Callable::Proc) => {
+                        self.errors.push(CheckError::NotAPredicate { name: name.to_string(), what: "procedure", span: call.name.span });
+                        None
+                    }
+                    None => {
+                        self.no_domain(call.span);
+                        if self.domain.is_none() {
+                            return None;
+                        }
+                        let suggestion = did_you_mean(name, self.scope.preds.keys().map(String::as_str)).map(str::to_string);
+                        self.errors.push(CheckError::UnknownCallable { name: name.to_string(), span: call.name.span, place: Place::Condition, suggestion });
+                        None
+                    }
+                }
+            }
+        }
+    }
+
+    /// Reject recursion (every cycle of the call graph, once) and call chains deeper than
+    /// [`MAX_CALL_DEPTH`]. Iterative, so a long chain of procedures cannot overflow the stack.
+    fn check_calls(&mut self, defs: &[&ast::Def], graph: &[Vec<(u32, Span)>]) {
+        let n = graph.len();
+        // state: 0 unvisited, 1 on the path, 2 done; depth[i] = longest call chain starting at i.
+        let mut state = vec![0u8; n];
+        let mut depth = vec![0usize; n];
+        let mut reported_deep = false;
+        for root in 0..n {
+            if state[root] != 0 {
+                continue;
+            }
+            let mut path: Vec<(usize, usize)> = vec![(root, 0)];
+            state[root] = 1;
+            while let Some(&mut (node, ref mut next)) = path.last_mut() {
+                if let Some(&(callee, span)) = graph[node].get(*next) {
+                    *next += 1;
+                    let callee = callee as usize;
+                    match state.get(callee) {
+                        Some(0) => {
+                            state[callee] = 1;
+                            path.push((callee, 0));
+                        }
+                        Some(1) => {
+                            let mut chain: Vec<String> = path
+                                .iter()
+                                .skip_while(|(m, _)| *m != callee)
+                                .map(|(m, _)| defs[*m].name.name.clone())
+                                .collect();
+                            chain.push(defs[callee].name.name.clone());
+                            self.errors.push(CheckError::Recursion { chain, span });
+                        }
+                        _ => {}
+                    }
+                } else {
+                    let d = graph[node]
+                        .iter()
+                        .filter(|(c, _)| state.get(*c as usize) == Some(&2))
+                        .map(|(c, _)| depth[*c as usize] + 1)
+                        .max()
+                        .unwrap_or(0);
+                    depth[node] = d;
+                    state[node] = 2;
+                    path.pop();
+                    if d > MAX_CALL_DEPTH && !reported_deep {
+                        reported_deep = true;
+                        self.errors.push(CheckError::CallTooDeep { name: defs[node].name.name.clone(), span: defs[node].name.span });
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn is_literal_conjunction(c: &ast::Cond) -> bool {
+    fn literal(c: &ast::Cond) -> bool {
+        match &c.kind {
+            CondKind::Pred(_) => true,
+            CondKind::Not(inner) => matches!(inner.kind, CondKind::Pred(_)),
+            _ => false,
+        }
+    }
+    match &c.kind {
+        CondKind::Bool(_) => true,
+        CondKind::And(parts) => parts.iter().all(literal),
+        _ => literal(c),
+    }
+}

@@ -1,0 +1,117 @@
+//! The checked program the interpreter runs: names resolved to host ids and procedure indices,
+//! arguments resolved to objects or parameter slots. Built only by `check`.
+
+use crate::domain::{DomainInfo, Id};
+use crate::span::Span;
+
+/// Skills, predicates and procedures take at most this many arguments.
+pub const MAX_ARGS: usize = 8;
+
+/// An argument: an object's host id, or (high bit set) the index of a parameter of the running
+/// procedure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Arg(pub u16);
+
+impl Arg {
+    const PARAM: u16 = 0x8000;
+    pub fn object(id: Id) -> Arg {
+        Arg(id & !Self::PARAM)
+    }
+    pub fn param(i: usize) -> Arg {
+        Arg(Self::PARAM | i as u16)
+    }
+    /// The object this argument stands for, given the running procedure's arguments.
+    #[inline]
+    pub fn resolve(self, frame: &[Id]) -> Id {
+        if self.0 & Self::PARAM == 0 {
+            self.0
+        } else {
+            frame.get((self.0 & !Self::PARAM) as usize).copied().unwrap_or(0)
+        }
+    }
+}
+
+/// A fixed-capacity argument list (no allocation on the hot path).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Args {
+    len: u8,
+    items: [u16; MAX_ARGS],
+}
+
+impl Args {
+    pub fn new(args: &[Arg]) -> Args {
+        let mut a = Args::default();
+        for (slot, arg) in a.items.iter_mut().zip(args) {
+            *slot = arg.0;
+        }
+        a.len = args.len().min(MAX_ARGS) as u8;
+        a
+    }
+    pub fn len(&self) -> usize {
+        self.len as usize
+    }
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+    pub fn iter(&self) -> impl Iterator<Item = Arg> + '_ {
+        self.items[..self.len as usize].iter().map(|&a| Arg(a))
+    }
+    /// Resolve into `out`; returns the filled prefix.
+    #[inline]
+    pub fn resolve<'o>(&self, frame: &[Id], out: &'o mut [Id; MAX_ARGS]) -> &'o [Id] {
+        let n = self.len as usize;
+        for i in 0..n {
+            out[i] = Arg(self.items[i]).resolve(frame);
+        }
+        &out[..n]
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cond {
+    Pred { id: Id, args: Args },
+    Not(Box<Cond>),
+    And(Vec<Cond>),
+    Or(Vec<Cond>),
+    Const(bool),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Node {
+    Skill { id: Id, args: Args, span: Span },
+    Call { proc: u32, args: Args, span: Span },
+    While { cond: Cond, body: Vec<Node>, span: Span },
+    If { arms: Vec<(Cond, Vec<Node>)>, otherwise: Vec<Node>, span: Span },
+    Skip { span: Span },
+    Return { span: Span },
+    /// A sketch hole (only in programs compiled as sketches).
+    Hole { name: Option<String>, span: Span },
+    /// A statement with `@pre`/`@post` conditions (only kept when annotations are checked).
+    Checked {
+        pre: Vec<(Cond, Span)>,
+        post: Vec<(Cond, Span)>,
+        node: Box<Node>,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Proc {
+    pub name: String,
+    pub params: Vec<(String, String)>,
+    pub body: Vec<Node>,
+    pub span: Span,
+}
+
+/// A checked, runnable program.
+#[derive(Clone, Debug)]
+pub struct Program {
+    pub domain: &'static DomainInfo,
+    pub procs: Vec<Proc>,
+    pub body: Vec<Node>,
+}
+
+impl Program {
+    pub fn skill_name(&self, id: Id) -> &'static str {
+        self.domain.skills.get(id as usize).copied().unwrap_or("?")
+    }
+}
