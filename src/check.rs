@@ -35,8 +35,6 @@ pub enum CheckError {
     Recursion { chain: Vec<String>, span: Span },
     #[error("no domain")]
     NoDomain { span: Span },
-    #[error("conflicting domains")]
-    ConflictingDomains { first: String, second: String, span: Span },
     #[error("declaration outside a domain module")]
     DeclOutsideDomain { span: Span },
     #[error("statement in a library module")]
@@ -114,11 +112,6 @@ impl IntoDiagnostic for CheckError {
                     crate::resolve::domains().first().map_or("karel", |d| d.name),
                     crate::resolve::domains().first().map_or("karel", |d| d.name)
                 )),
-            ConflictingDomains { first, second, span } => {
-                Diagnostic::error("E0110", format!("the program uses two domains, `{first}` and `{second}`"))
-                    .with_label(span, format!("`{second}` is brought in here"))
-                    .with_hint("a program runs in one domain; remove one of them")
-            }
             DeclOutsideDomain { span } => {
                 Diagnostic::error("E0111", "types, objects, predicates and skills are declared only in domain modules")
                     .with_label(span, "declaration in a file without `domain NAME;`")
@@ -267,17 +260,12 @@ pub fn check(modules: &[LoadedModule], env: Option<&'static DomainInfo>, env_spa
     // 1. The domain: from --env and from the modules that declare one; they must agree.
     for m in modules {
         for item in &m.ast.items {
-            if let Item::Domain(name, span) = item {
+            if let Item::Domain(name, _) = item {
                 match find_domain(&name.name) {
                     None => c.errors.push(CheckError::UnknownDomain { name: name.name.clone(), span: name.span }),
-                    Some(d) => match c.domain {
-                        Some(prev) if prev.name != d.name => c.errors.push(CheckError::ConflictingDomains {
-                            first: prev.name.to_string(),
-                            second: d.name.to_string(),
-                            span: *span,
-                        }),
-                        _ => c.domain = Some(d),
-                    },
+                    // Only one domain exists so far; when there are several, a program that
+                    // brings in two of them must be rejected here.
+                    Some(d) => c.domain = Some(d),
                 }
             }
         }

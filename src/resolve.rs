@@ -69,7 +69,7 @@ impl IntoDiagnostic for ResolveError {
                     .with_hint("move what both modules need into a third module")
             }
             ResolveError::Unreadable { name, span, reason } => {
-                Diagnostic::error("E0114", format!("cannot read module `{name}`: {reason}"))
+                Diagnostic::error("E0501", format!("cannot read module `{name}`: {reason}"))
                     .with_label(span, "imported here")
             }
             ResolveError::TooMany { span } => Diagnostic::error(

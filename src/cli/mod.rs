@@ -1,0 +1,103 @@
+//! The `regusc` command line: argument parsing (clap derive) and dispatch. Each command is a small
+//! function over the library; output goes to stdout, diagnostics to stderr (or into the JSON object with
+//! `--format json`).
+//!
+//! Exit codes: 0 success, 1 diagnostics (the program or an input is wrong), 2 usage errors.
+
+mod check;
+mod run;
+
+use crate::diag::{ColorChoice, Diagnostic};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// regusc: parse, check, format, run and evaluate ReGuS programs.
+#[derive(Parser, Debug)]
+#[command(name = "regusc", version, about, long_about = None)]
+pub struct Cli {
+    /// When to colour diagnostics.
+    #[arg(long, value_enum, default_value_t = Color::Auto, global = true)]
+    pub color: Color,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Color {
+    Auto,
+    Always,
+    Never,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Default)]
+pub enum Format {
+    #[default]
+    Human,
+    Json,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Report every problem in the given programs (exit 1 on any error).
+    Check(check::CheckArgs),
+    /// Rewrite programs in the canonical layout (`-` reads stdin and writes stdout).
+    Fmt(check::FmtArgs),
+    /// Run a program in an environment and report its reward.
+    Run(run::RunArgs),
+    /// Evaluate a program on many seeds or worlds, in parallel.
+    Eval(run::EvalArgs),
+}
+
+/// Options every compiling command shares.
+#[derive(clap::Args, Debug, Clone)]
+pub struct CompileArgs {
+    /// The domain whose declarations are in scope (`karel`, ...); a file may `import` it instead.
+    #[arg(long)]
+    pub env: Option<String>,
+    /// A folder of library modules (searched in order, after the standard library).
+    #[arg(long = "lib", value_name = "DIR")]
+    pub lib: Vec<PathBuf>,
+}
+
+pub(crate) struct Ctx {
+    pub color: ColorChoice,
+}
+
+/// Entry point of the binary.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let color = match cli.color {
+        Color::Always => ColorChoice::Always,
+        Color::Never => ColorChoice::Never,
+        Color::Auto => {
+            if std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none() {
+                ColorChoice::Always
+            } else {
+                ColorChoice::Never
+            }
+        }
+    };
+    let ctx = Ctx { color };
+    let code = match cli.command {
+        Command::Check(a) => check::check(&ctx, a),
+        Command::Fmt(a) => check::fmt(&ctx, a),
+        Command::Run(a) => run::run(&ctx, a),
+        Command::Eval(a) => run::eval(&ctx, a),
+    };
+    ExitCode::from(code)
+}
+
+/// Print a diagnostic that belongs to no source (bad flag values, unreadable files).
+pub(crate) fn print_plain(ctx: &Ctx, d: &Diagnostic) {
+    let map = crate::span::SourceMap::new();
+    eprint!("{}", crate::diag::render(&map, std::slice::from_ref(d), ctx.color));
+}

@@ -1,0 +1,492 @@
+//! `regusc run` and `regusc eval`.
+
+use super::check::new_session;
+use super::{print_plain, CompileArgs, Ctx, Format};
+use crate::diag::{self, Diagnostic};
+use crate::domain::{Domain, Termination};
+use crate::eval::{self, Limits, Outcome, Trace};
+use crate::ir::Program;
+use crate::karel::{render, Karel, Task, World};
+use crate::session::Session;
+use crate::span::FileId;
+use rayon::prelude::*;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args, Debug)]
+pub struct RunArgs {
+    /// The program to run.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub compile: CompileArgs,
+    /// The task whose reward applies (default: the world's `task` line, else the file's stem).
+    #[arg(long)]
+    pub task: Option<String>,
+    /// The seed of the initial state.
+    #[arg(long, conflicts_with = "world")]
+    pub seed: Option<u64>,
+    /// Start from a world file instead of a seeded initial state.
+    #[arg(long, value_name = "WORLD")]
+    pub world: Option<PathBuf>,
+    /// Draw the world in the terminal after each step.
+    #[arg(long)]
+    pub render: bool,
+    /// Print every step: the statement, the skill, its reward.
+    #[arg(long)]
+    pub trace: bool,
+    /// Write the final state as SVG to this file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// With `--svg`: animate the whole trajectory.
+    #[arg(long, requires = "svg")]
+    pub animate: bool,
+    /// Check every `@pre` on entry and `@post` on exit; stop at the first violated one.
+    #[arg(long)]
+    pub check_annotations: bool,
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct EvalArgs {
+    /// The program to evaluate.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub compile: CompileArgs,
+    /// The task (default: the file's stem, when it names a task).
+    #[arg(long)]
+    pub task: Option<String>,
+    /// Seeds as a half-open range `A..B` (default `0..1000`).
+    #[arg(long, value_name = "A..B", conflicts_with = "worlds")]
+    pub seeds: Option<String>,
+    /// World files, or folders of them, to evaluate on instead of seeds.
+    #[arg(long, value_name = "PATH", num_args = 1..)]
+    pub worlds: Vec<PathBuf>,
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+}
+
+/// Compile `file`; on errors, show them and return the exit code.
+fn compile(ctx: &Ctx, c: &CompileArgs, file: &Path, annotations: bool, format: Format) -> Result<(Session, Program), u8> {
+    let mut s = new_session(c);
+    s.options.keep_annotations = annotations;
+    if let Some(env) = &c.env {
+        if crate::resolve::find_domain(env).is_none() {
+            print_plain(ctx, &crate::session::unknown_env(env));
+            return Err(2);
+        }
+    }
+    let id = match s.add_path(file) {
+        Ok(id) => id,
+        Err(d) => {
+            print_plain(ctx, &d);
+            return Err(1);
+        }
+    };
+    let compiled = s.compile(id);
+    if !compiled.diagnostics.is_empty() {
+        report(ctx, &s, &compiled.diagnostics, format);
+    }
+    match compiled.program {
+        Some(p) => Ok((s, p)),
+        None => Err(1),
+    }
+}
+
+fn report(ctx: &Ctx, s: &Session, diags: &[Diagnostic], format: Format) {
+    eprint!("{}", s.render(diags, ctx.color));
+    if format == Format::Json && diags.iter().any(Diagnostic::is_error) {
+        let list: Vec<_> = diags.iter().map(|d| diag::to_json(&s.map, d)).collect();
+        println!("{}", json!({ "diagnostics": list }));
+    }
+}
+
+/// The task: the flag, else the world's, else the file's stem (up to its first dot).
+fn pick_task(ctx: &Ctx, flag: Option<&str>, world: Option<Task>, file: &Path) -> Result<Task, u8> {
+    if let Some(name) = flag {
+        return Task::from_name(name).ok_or_else(|| {
+            let names: Vec<&str> = Task::ALL.iter().map(|t| t.name()).collect();
+            let hint = match diag::did_you_mean(name, names.iter().copied()) {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => format!("the tasks are: {}", names.join(", ")),
+            };
+            print_plain(ctx, &Diagnostic::error("E0504", format!("unknown task `{name}`")).with_hint(hint));
+            2
+        });
+    }
+    if let Some(t) = world {
+        return Ok(t);
+    }
+    let stem = file.file_name().and_then(|s| s.to_str()).unwrap_or("");
+    let stem = stem.split('.').next().unwrap_or("");
+    Task::from_name(stem).ok_or_else(|| {
+        let names: Vec<&str> = Task::ALL.iter().map(|t| t.name()).collect();
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0505", "no task given")
+                .with_hint(format!("pass `--task T` (one of {})", names.join(", "))),
+        );
+        2
+    })
+}
+
+/// Read and check a world file; its diagnostics are rendered against the session's source map.
+fn load_world(ctx: &Ctx, s: &mut Session, path: &Path, format: Format) -> Result<(World, FileId, crate::karel::WorldSpans), u8> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        print_plain(ctx, &Diagnostic::error("E0501", format!("cannot read `{}`: {e}", path.display())));
+        1u8
+    })?;
+    let mut pre = Vec::new();
+    let id = crate::resolve::add_file_bytes(&mut s.map, path.display().to_string(), bytes, &mut pre);
+    if !pre.is_empty() {
+        report(ctx, s, &pre, format);
+        return Err(1);
+    }
+    match World::parse_spanned(s.map.text(id), id) {
+        Ok((w, spans)) => Ok((w, id, spans)),
+        Err(e) => {
+            report(ctx, s, &[diag::IntoDiagnostic::into_diagnostic(e)], format);
+            Err(1)
+        }
+    }
+}
+
+fn outcome_json(o: &Outcome) -> serde_json::Value {
+    json!({
+        "reward": o.reward,
+        "steps": o.steps,
+        "terminated_by": o.terminated_by.as_str(),
+    })
+}
+
+pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
+    let (mut s, program) = match compile(ctx, &a.compile, &a.file, a.check_annotations, a.format) {
+        Ok(x) => x,
+        Err(code) => return code,
+    };
+    // Only Karel has runnable tasks so far; other domains add an arm here.
+    if program.domain.name != "karel" {
+        print_plain(ctx, &Diagnostic::error("E0506", format!("no environment runs domain `{}` yet", program.domain.name)));
+        return 2;
+    }
+    let world = match &a.world {
+        Some(p) => match load_world(ctx, &mut s, p, a.format) {
+            Ok(w) => Some(w),
+            Err(code) => return code,
+        },
+        None => None,
+    };
+    let task = match pick_task(ctx, a.task.as_deref(), world.as_ref().and_then(|w| w.0.task), &a.file) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    let mut karel = Karel::new(task);
+    karel.set_recording(a.render || a.svg.is_some());
+    match &world {
+        Some((w, _, spans)) => {
+            if let Err(e) = task.check_world(w, spans) {
+                report(ctx, &s, &[diag::IntoDiagnostic::into_diagnostic(e)], a.format);
+                return 1;
+            }
+            karel.reset_state(w);
+        }
+        None => karel.reset_seed(a.seed.unwrap_or(0)),
+    }
+    let mut trace = Trace::default();
+    let outcome = eval::run_observed(&program, &mut karel, Limits::default(), &mut trace);
+    if let Some(path) = &a.svg {
+        let svg = if a.animate {
+            render::svg(karel.frames(), true)
+        } else {
+            render::svg(&[karel.world()], false)
+        };
+        if let Err(e) = std::fs::write(path, svg) {
+            print_plain(ctx, &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", path.display())));
+            return 1;
+        }
+    }
+    let violation = outcome.violation.map(|v| {
+        Diagnostic::error("E0301", format!("{} violated", if v.is_pre { "precondition" } else { "postcondition" }))
+            .with_label(v.annotation, "this condition does not hold")
+            .with_secondary(v.statement, if v.is_pre { "on entry to this statement" } else { "on exit from this statement" })
+            .with_hint("the annotation does not describe every state this run meets")
+    });
+    let start = match &world {
+        Some((_, id, _)) => json!({ "world": s.map.name(*id) }),
+        None => json!({ "seed": a.seed.unwrap_or(0) }),
+    };
+    match a.format {
+        Format::Json => {
+            let mut v = outcome_json(&outcome);
+            v["task"] = json!(task.name());
+            v["skills"] = json!(outcome.skills);
+            if let Some(obj) = start.as_object() {
+                for (k, x) in obj {
+                    v[k] = x.clone();
+                }
+            }
+            if a.trace {
+                v["trace"] = trace
+                    .steps
+                    .iter()
+                    .map(|t| {
+                        let (line, col) = s.map.get(t.span.file).line_col(t.span.start as usize);
+                        json!({ "skill": program.skill_name(t.skill), "reward": t.reward, "line": line, "column": col })
+                    })
+                    .collect();
+            }
+            if let Some(d) = &violation {
+                v["violation"] = serde_json::to_value(diag::to_json(&s.map, d)).unwrap_or_default();
+            }
+            println!("{v}");
+        }
+        Format::Human => {
+            let frames = karel.frames();
+            if a.render {
+                if let Some(f) = frames.first() {
+                    println!("initial state:\n{}", render::ascii(f));
+                }
+            }
+            let mut total = karel_initial(&outcome, &trace);
+            for (i, t) in trace.steps.iter().enumerate() {
+                total += t.reward;
+                if a.trace {
+                    let (line, col) = s.map.get(t.span.file).line_col(t.span.start as usize);
+                    println!(
+                        "{:>6}  {:<12} reward {:+.6}  total {:.6}  at {}:{}:{}",
+                        i + 1,
+                        program.skill_name(t.skill),
+                        t.reward,
+                        total,
+                        s.map.name(t.span.file),
+                        line,
+                        col
+                    );
+                }
+                if a.render {
+                    if let Some(f) = frames.get(i + 1) {
+                        println!("after step {} ({}):\n{}", i + 1, program.skill_name(t.skill), render::ascii(f));
+                    }
+                }
+            }
+            let from = match &world {
+                Some((_, id, _)) => format!("world {}", s.map.name(*id)),
+                None => format!("seed {}", a.seed.unwrap_or(0)),
+            };
+            println!(
+                "reward {}  steps {}  terminated by {}  (task {}, {})",
+                fmt_reward(outcome.reward),
+                outcome.steps,
+                outcome.terminated_by,
+                task.name(),
+                from
+            );
+        }
+    }
+    if let Some(d) = violation {
+        eprint!("{}", s.render(&[d], ctx.color));
+        return 1;
+    }
+    0
+}
+
+fn karel_initial(o: &Outcome, t: &Trace) -> f64 {
+    o.reward - t.steps.iter().map(|s| s.reward).sum::<f64>()
+}
+
+/// Rewards print with up to six decimals, without float noise (`1`, `0.25`, `0.333333`).
+fn fmt_reward(r: f64) -> String {
+    let s = format!("{:.6}", r + 0.0);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+fn parse_seeds(text: &str) -> Option<std::ops::Range<u64>> {
+    let (a, b) = text.split_once("..")?;
+    let a: u64 = a.trim().parse().ok()?;
+    let b: u64 = b.trim().parse().ok()?;
+    (a <= b && b - a <= 100_000_000).then_some(a..b)
+}
+
+fn collect_worlds(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| Diagnostic::error("E0501", format!("cannot read `{}`: {e}", p.display())))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|x| x == "world"))
+                .collect();
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+enum Start {
+    Seed(u64),
+    World(usize),
+}
+
+pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
+    let (mut s, program) = match compile(ctx, &a.compile, &a.file, false, a.format) {
+        Ok(x) => x,
+        Err(code) => return code,
+    };
+    if program.domain.name != "karel" {
+        print_plain(ctx, &Diagnostic::error("E0506", format!("no environment runs domain `{}` yet", program.domain.name)));
+        return 2;
+    }
+    let mut worlds: Vec<(World, FileId)> = Vec::new();
+    let starts: Vec<Start> = if a.worlds.is_empty() {
+        let text = a.seeds.as_deref().unwrap_or("0..1000");
+        match parse_seeds(text) {
+            Some(r) => r.map(Start::Seed).collect(),
+            None => {
+                print_plain(
+                    ctx,
+                    &Diagnostic::error("E0507", format!("bad seed range `{text}`"))
+                        .with_hint("write a half-open range such as `0..1000`"),
+                );
+                return 2;
+            }
+        }
+    } else {
+        let files = match collect_worlds(&a.worlds) {
+            Ok(f) => f,
+            Err(d) => {
+                print_plain(ctx, &d);
+                return 1;
+            }
+        };
+        for f in &files {
+            match load_world(ctx, &mut s, f, a.format) {
+                Ok((w, id, spans)) => {
+                    let t = w.task.or_else(|| a.task.as_deref().and_then(Task::from_name));
+                    if let Some(t) = t {
+                        if let Err(e) = t.check_world(&w, &spans) {
+                            report(ctx, &s, &[diag::IntoDiagnostic::into_diagnostic(e)], a.format);
+                            return 1;
+                        }
+                    }
+                    worlds.push((w, id));
+                }
+                Err(code) => return code,
+            }
+        }
+        (0..worlds.len()).map(Start::World).collect()
+    };
+    let first_world_task = worlds.first().and_then(|(w, _)| w.task);
+    let task = match pick_task(ctx, a.task.as_deref(), first_world_task, &a.file) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    let pool = match rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads.unwrap_or(0))
+        .build()
+    {
+        Ok(p) => p,
+        Err(e) => {
+            print_plain(ctx, &Diagnostic::error("E0508", format!("cannot start worker threads: {e}")));
+            return 2;
+        }
+    };
+    let outcomes: Vec<Outcome> = pool.install(|| {
+        starts
+            .par_iter()
+            .map_init(
+                || Karel::new(task),
+                |k, st| {
+                    match st {
+                        Start::Seed(seed) => k.reset_seed(*seed),
+                        Start::World(i) => k.reset_state(&worlds[*i].0),
+                    }
+                    eval::run(&program, k, Limits::default())
+                },
+            )
+            .collect()
+    });
+    let stats = Stats::of(&outcomes, 1.0);
+    match a.format {
+        Format::Json => {
+            let results: Vec<serde_json::Value> = starts
+                .iter()
+                .zip(&outcomes)
+                .map(|(st, o)| {
+                    let mut v = outcome_json(o);
+                    match st {
+                        Start::Seed(seed) => v["seed"] = json!(seed),
+                        Start::World(i) => v["world"] = json!(s.map.name(worlds[*i].1)),
+                    }
+                    v
+                })
+                .collect();
+            println!(
+                "{}",
+                json!({
+                    "task": task.name(),
+                    "episodes": outcomes.len(),
+                    "mean_reward": stats.mean,
+                    "std_reward": stats.std,
+                    "success_rate": stats.success,
+                    "results": results,
+                })
+            );
+        }
+        Format::Human => {
+            println!(
+                "task {}  episodes {}  mean reward {:.4}  std {:.4}  success {:.1}%",
+                task.name(),
+                outcomes.len(),
+                stats.mean,
+                stats.std,
+                stats.success * 100.0
+            );
+            let mut counts: Vec<(Termination, usize)> = Vec::new();
+            for o in &outcomes {
+                match counts.iter_mut().find(|(t, _)| *t == o.terminated_by) {
+                    Some(c) => c.1 += 1,
+                    None => counts.push((o.terminated_by, 1)),
+                }
+            }
+            let parts: Vec<String> = counts.iter().map(|(t, n)| format!("{t} {n}")).collect();
+            println!("terminated by: {}", parts.join(", "));
+        }
+    }
+    0
+}
+
+/// Summary figures of an evaluation.
+pub struct Stats {
+    pub mean: f64,
+    /// Population standard deviation.
+    pub std: f64,
+    /// Fraction of episodes whose reward reached `goal` (within 1e-9).
+    pub success: f64,
+}
+
+impl Stats {
+    pub fn of(outcomes: &[Outcome], goal: f64) -> Stats {
+        let n = outcomes.len().max(1) as f64;
+        let mean = outcomes.iter().map(|o| o.reward).sum::<f64>() / n;
+        let var = outcomes.iter().map(|o| (o.reward - mean).powi(2)).sum::<f64>() / n;
+        let success = outcomes.iter().filter(|o| o.reward >= goal - 1e-9).count() as f64 / n;
+        Stats {
+            mean,
+            std: var.sqrt(),
+            success,
+        }
+    }
+}

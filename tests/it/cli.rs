@@ -1,0 +1,218 @@
+//! The command line, through the built binary.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn regusc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_regusc"))
+        .args(args)
+        .current_dir(crate::support::root())
+        .output()
+        .expect("binary runs")
+}
+
+fn code(o: &Output) -> i32 {
+    o.status.code().expect("exit code")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("not JSON ({e}): {}", stdout(o)))
+}
+
+/// A scratch folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("regusc-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch");
+    d
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p.display().to_string()
+}
+
+const FIG5B: &str = "programs/karel/cleanHouse.regus";
+
+#[test]
+fn check_good_and_bad() {
+    let o = regusc(&["check", "--env", "karel", FIG5B]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let d = scratch("check");
+    let bad = write(&d, "bad.regus", "turnleft();\nwhile (move()) { skip; }\n");
+    let o = regusc(&["check", "--env", "karel", &bad]);
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    assert!(err.contains("error[E0101]") && err.contains("error[E0203]"), "{err}");
+    assert!(err.contains("did you mean `turnLeft`?"), "{err}");
+    let o = regusc(&["check", "--env", "karel", "--format", "json", &bad]);
+    assert_eq!(code(&o), 1);
+    let v = json(&o);
+    assert_eq!(v["errors"], 2);
+    assert_eq!(v["diagnostics"][0]["code"], "E0101");
+    assert_eq!(v["diagnostics"][0]["start"]["line"], 1);
+    assert_eq!(v["diagnostics"][1]["start"]["line"], 2);
+    assert_eq!(v["diagnostics"][1]["start"]["column"], 8);
+}
+
+#[test]
+fn colour_is_a_choice() {
+    let d = scratch("color");
+    let bad = write(&d, "bad.regus", "jump();\n");
+    let always = stderr(&regusc(&["check", "--env", "karel", "--color", "always", &bad]));
+    let never = stderr(&regusc(&["check", "--env", "karel", "--color", "never", &bad]));
+    assert!(always.contains("\u{1b}["), "{always:?}");
+    assert!(!never.contains('\u{1b}'), "{never:?}");
+}
+
+#[test]
+fn fmt_check_names_files_and_changes_nothing() {
+    let d = scratch("fmt");
+    let messy = "while(frontIsClear()){move();}\n";
+    let f = write(&d, "messy.regus", messy);
+    let o = regusc(&["fmt", "--check", &f]);
+    assert_eq!(code(&o), 1);
+    assert!(stdout(&o).contains("messy.regus"), "{}", stdout(&o));
+    assert_eq!(std::fs::read_to_string(&f).expect("read"), messy);
+    let o = regusc(&["fmt", &f]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(&f).expect("read"),
+        "while (frontIsClear()) {\n    move();\n}\n"
+    );
+    assert_eq!(code(&regusc(&["fmt", "--check", &f])), 0);
+    // stdin to stdout
+    let mut child = Command::new(env!("CARGO_BIN_EXE_regusc"))
+        .args(["fmt", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    child.stdin.take().expect("stdin").write_all(b"skip ;").expect("write");
+    let out = child.wait_with_output().expect("wait");
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "skip;\n");
+    // A file that does not parse is a diagnostic, and is left alone.
+    let broken = write(&d, "broken.regus", "while (x() {\n");
+    let o = regusc(&["fmt", &broken]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("E0007"));
+}
+
+#[test]
+fn run_reports_reward_steps_and_why_it_stopped() {
+    let o = regusc(&["run", FIG5B, "--env", "karel", "--seed", "3", "--format", "json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["reward"], 1.0);
+    assert_eq!(v["terminated_by"], "goal");
+    assert_eq!(v["task"], "cleanHouse");
+    assert!(v["steps"].as_u64().expect("steps") > 10);
+    let human = stdout(&regusc(&["run", FIG5B, "--env", "karel", "--seed", "3"]));
+    assert!(human.contains("reward 1  steps") && human.contains("terminated by goal"), "{human}");
+}
+
+#[test]
+fn run_trace_and_render() {
+    let d = scratch("trace");
+    let p = write(&d, "walk.regus", "move();\nturnLeft();\nput(marker);\n");
+    let o = regusc(&["run", &p, "--env", "karel", "--task", "fourCorners", "--trace", "--format", "json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json(&o);
+    let trace = v["trace"].as_array().expect("trace");
+    assert_eq!(trace.len(), 3);
+    assert_eq!(trace[0]["skill"], "move");
+    assert_eq!(trace[2]["line"], 3);
+    assert_eq!(v["reward"], 0.0);
+    let o = regusc(&["run", &p, "--env", "karel", "--task", "fourCorners", "--render"]);
+    let out = stdout(&o);
+    assert!(out.contains("after step 3 (put)"), "{out}");
+    let svg = d.join("out.svg");
+    let o = regusc(&[
+        "run", &p, "--env", "karel", "--task", "fourCorners", "--svg", &svg.display().to_string(), "--animate",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).expect("svg written");
+    assert!(text.contains("<svg") && text.contains("animate"), "{}", &text[..text.len().min(200)]);
+}
+
+#[test]
+fn annotations_are_checked_on_request() {
+    let d = scratch("annot");
+    let p = write(
+        &d,
+        "annot.regus",
+        "@pre(frontIsClear())\nmove();\n@post(not frontIsClear())\nmove();\n",
+    );
+    let o = regusc(&["run", &p, "--env", "karel", "--task", "fourCorners", "--format", "json"]);
+    assert_eq!(code(&o), 0);
+    let o = regusc(&["run", &p, "--env", "karel", "--task", "fourCorners", "--check-annotations", "--format", "json"]);
+    assert_eq!(code(&o), 1);
+    let v = json(&o);
+    assert_eq!(v["terminated_by"], "annotation");
+    assert_eq!(v["violation"]["code"], "E0301");
+    assert_eq!(v["violation"]["start"]["line"], 3);
+    assert!(stderr(&o).contains("postcondition violated"));
+}
+
+#[test]
+fn eval_is_the_same_whatever_the_thread_count() {
+    let args = |t: &str| {
+        regusc(&[
+            "eval", "programs/karel/maze.regus", "--env", "karel", "--seeds", "0..200", "--threads", t, "--format",
+            "json",
+        ])
+    };
+    let one = args("1");
+    let two = args("2");
+    assert_eq!(code(&one), 0, "{}", stderr(&one));
+    assert_eq!(stdout(&one), stdout(&two));
+    let v = json(&one);
+    assert_eq!(v["episodes"], 200);
+    assert_eq!(v["results"].as_array().expect("results").len(), 200);
+    assert_eq!(v["results"][7]["seed"], 7);
+    assert_eq!(v["success_rate"], 1.0);
+}
+
+#[test]
+fn eval_on_world_files() {
+    let dir = crate::support::root().join("../shared/data/karel-artifact-sample/maze");
+    let o = regusc(&[
+        "eval", "programs/karel/maze.regus", "--env", "karel", "--worlds", &dir.display().to_string(), "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json(&o);
+    assert!(v["episodes"].as_u64().expect("n") >= 1);
+    assert!(v["results"][0]["world"].as_str().expect("world").ends_with(".world"));
+}
+
+#[test]
+fn bad_world_files_are_diagnostics() {
+    let d = scratch("world");
+    let w = write(&d, "bad.world", "hero 1 1 east\ngrid\n#####\n#..#\n#####\n");
+    let o = regusc(&["run", FIG5B, "--env", "karel", "--task", "maze", "--world", &w]);
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    assert!(err.contains("error[E04") && err.contains("bad.world:4:"), "{err}");
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(code(&regusc(&["frobnicate"])), 2);
+    assert_eq!(code(&regusc(&["run", FIG5B, "--env", "karl"])), 2);
+    let o = regusc(&["run", FIG5B, "--env", "karl"]);
+    assert!(stderr(&o).contains("did you mean `karel`?"), "{}", stderr(&o));
+    assert_eq!(code(&regusc(&["eval", FIG5B, "--env", "karel", "--seeds", "10..x"])), 2);
+    assert_eq!(code(&regusc(&["run", FIG5B, "--env", "karel", "--task", "mase"])), 2);
+    assert_eq!(code(&regusc(&["check", "no/such/file.regus"])), 1);
+}

@@ -1,0 +1,11 @@
+//! The one integration-test binary of regusc.
+//!
+//! Snapshots live in `tests/it/snapshots/`. With `CI=true`, insta writes none, so new or changed output
+//! fails; regenerate locally with `INSTA_UPDATE=always cargo test` or `cargo insta review`, and read
+//! every snapshot before committing it.
+
+mod artifact;
+mod cli;
+mod fixtures;
+mod limits;
+mod support;

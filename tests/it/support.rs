@@ -1,0 +1,50 @@
+//! Helpers shared by the test modules.
+
+use regusc::diag::{ColorChoice, Diagnostic};
+use regusc::session::{Compiled, Session};
+use std::path::{Path, PathBuf};
+
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The header of a fixture: `// key: value` lines at the top of the file.
+pub fn header(src: &str, key: &str) -> Vec<String> {
+    let prefix = format!("// {key}:");
+    src.lines()
+        .take_while(|l| l.starts_with("//"))
+        .filter_map(|l| l.strip_prefix(&prefix))
+        .map(|v| v.trim().to_string())
+        .collect()
+}
+
+/// Compile a fixture file; the display name is its path relative to the crate, so that snapshots do
+/// not depend on where the crate is checked out.
+pub fn compile_fixture(path: &Path, sketch: bool, annotations: bool) -> (Session, Compiled) {
+    let bytes = std::fs::read(path).expect("fixture readable");
+    let text = String::from_utf8_lossy(&bytes).into_owned();
+    let env = header(&text, "env").into_iter().next().unwrap_or_else(|| "karel".into());
+    let mut s = if env == "none" { Session::new() } else { Session::with_env(&env) };
+    s.options.sketch = sketch;
+    s.options.keep_annotations = annotations;
+    let rel = path.strip_prefix(root()).unwrap_or(path).display().to_string();
+    let mut pre = Vec::new();
+    let id = regusc::resolve::add_file_bytes(&mut s.map, rel, bytes, &mut pre);
+    assert!(pre.iter().all(|d| d.code == "E0003"));
+    // Imports are searched beside the fixture, as the CLI does for a file.
+    s.loader.lib_dirs.push(path.parent().expect("parent").to_path_buf());
+    let compiled = if pre.is_empty() {
+        s.compile(id)
+    } else {
+        // Mirror `Session::add_path`: the decoding error belongs to the next compile.
+        let mut c = s.compile(id);
+        c.diagnostics.splice(0..0, pre);
+        c.program = None;
+        c
+    };
+    (s, compiled)
+}
+
+pub fn render(s: &Session, diags: &[Diagnostic]) -> String {
+    s.render(diags, ColorChoice::Never)
+}
