@@ -4,4 +4,5 @@
 pub mod ast;
 pub mod diag;
 pub mod domain;
+pub mod karel;
 pub mod span;
