@@ -2,14 +2,15 @@
 #![forbid(unsafe_code)]
 
 pub mod ast;
+pub mod check;
+pub mod cli;
 pub mod diag;
 pub mod domain;
-pub mod span;
-pub mod syntax;
-pub mod check;
+pub mod eval;
+pub mod fmt;
 pub mod ir;
 pub mod karel;
 pub mod resolve;
-pub mod eval;
 pub mod session;
-pub mod fmt;
+pub mod span;
+pub mod syntax;
