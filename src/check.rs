@@ -306,11 +306,8 @@ pub fn check(modules: &[LoadedModule], env: Option<&'static DomainInfo>, env_spa
     let mut procs = Vec::with_capacity(defs.len());
     let mut call_graph: Vec<Vec<(u32, Span)>> = Vec::with_capacity(defs.len());
     for d in &defs {
-        c.params = d
-            .params
-            .iter()
-            .map(|p| (p.name.name.clone(), p.ty.as_ref().map(|t| t.name.clone()).unwrap_or_default()))
-            .collect();
+        // The checked signature: unknown types are blank there, so their uses raise no more errors.
+        c.params = c.scope.procs.get(&d.name.name).map(|p| p.params.clone()).unwrap_or_default();
         c.calls.clear();
         let body = c.block(&d.body);
         call_graph.push(std::mem::take(&mut c.calls));
@@ -429,8 +426,9 @@ impl Checker<'_> {
             seen.insert(&p.name.name, p.name.span);
             match &p.ty {
                 Some(t) => {
-                    self.known_type(t);
-                    out.push(t.name.clone());
+                    // An unknown type is reported once, here; its uses are not checked further.
+                    let known = self.known_type(t);
+                    out.push(if known { t.name.clone() } else { String::new() });
                 }
                 None => {
                     let mut types: Vec<String> = self.scope.types.keys().cloned().collect();
@@ -691,7 +689,7 @@ impl Checker<'_> {
                     depth[node] = d;
                     state[node] = 2;
                     path.pop();
-                    if d > MAX_CALL_DEPTH && !reported_deep {
+                    if d > MAX_CALL_DEPTH && !reported_deep && !self.errors.iter().any(|e| matches!(e, CheckError::Recursion { .. })) {
                         reported_deep = true;
                         self.errors.push(CheckError::CallTooDeep { name: defs[node].name.name.clone(), span: defs[node].name.span });
                     }

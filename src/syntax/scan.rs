@@ -58,10 +58,36 @@ pub fn scan(text: &str, file: FileId) -> Scan {
     let mut pending: usize = 0;
     let mut char_errors = 0;
     let mut too_deep = false;
+    // After `;`, an `else` may still continue an `if` whose body was one unbraced statement: keep the
+    // pending count the `;` cleared, to restore it then.
+    let mut after_semi: Option<usize> = None;
+    // An `else` counts one level unless an `if` follows it (`else if` chains do not nest).
+    let mut else_waiting = false;
     let depth_check =
         |stack: &Vec<(u8, usize, usize)>, outer: usize, pending: usize| stack.len() + outer + pending > MAX_NESTING;
     while i < bytes.len() {
         let b = bytes[i];
+        let significant = !matches!(b, b' ' | b'\t' | b'\r' | b'\n')
+            && !(b == b'/' && matches!(bytes.get(i + 1), Some(b'/') | Some(b'*')));
+        if significant {
+            let word_end = if is_ident_start(b) {
+                bytes[i..].iter().position(|c| !is_ident_char(*c)).map_or(bytes.len(), |n| i + n)
+            } else {
+                i
+            };
+            let word = &text[i..word_end];
+            if word == "else" {
+                if let Some(p) = after_semi.take() {
+                    pending = p;
+                }
+            } else {
+                after_semi = None;
+                if else_waiting && word != "if" {
+                    pending += 1;
+                }
+            }
+            else_waiting = false;
+        }
         match b {
             b'/' if bytes.get(i + 1) == Some(&b'/') => {
                 let end = text[i..].find('\n').map_or(text.len(), |n| i + n);
@@ -135,6 +161,7 @@ pub fn scan(text: &str, file: FileId) -> Scan {
                 i += 1;
             }
             b';' => {
+                after_semi = Some(pending);
                 pending = 0;
                 i += 1;
             }
@@ -143,7 +170,10 @@ pub fn scan(text: &str, file: FileId) -> Scan {
                 while i < bytes.len() && is_ident_char(bytes[i]) {
                     i += 1;
                 }
-                if matches!(&text[start..i], "if" | "else" | "while" | "not") {
+                let word = &text[start..i];
+                if word == "else" {
+                    else_waiting = true;
+                } else if matches!(word, "if" | "while" | "not") {
                     pending += 1;
                     if !too_deep && depth_check(&stack, outer, pending) {
                         too_deep = true;

@@ -25,7 +25,7 @@ fn deep_nesting_of_every_kind() {
         format!("if ({}frontIsClear()) move();", "not ".repeat(n)),
         format!("if ({}frontIsClear(){}) move();", "(".repeat(n), ")".repeat(n)),
         "while (frontIsClear()) ".repeat(n) + "move();",
-        "if (frontIsClear()) move(); else ".repeat(n) + "move();",
+        "if (frontIsClear()) move(); else while (frontIsClear()) ".repeat(n / 5) + "move();",
     ];
     for src in &cases {
         let d = compile(src);
@@ -53,6 +53,8 @@ fn long_else_if_chains_and_conjunctions_are_flat() {
     let n = 20_000;
     let chain = "if (frontIsClear()) { move(); } else ".repeat(n) + "{ turnLeft(); }";
     assert!(compile(&chain).is_empty());
+    let unbraced = "if (frontIsClear()) move(); else ".repeat(n) + "turnLeft();";
+    assert!(compile(&unbraced).is_empty());
     let conj = format!("if ({}) move();", vec!["frontIsClear()"; n].join(" and "));
     assert!(compile(&conj).is_empty());
 }
