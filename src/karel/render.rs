@@ -275,3 +275,86 @@ pub fn svg(frames: &[World], animate: bool) -> String {
     out.push_str("</g></g>\n</svg>\n");
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domain::Domain;
+    use crate::karel::{Karel, Task, KAREL};
+    use crate::span::FileId;
+
+    fn world(text: &str) -> World {
+        World::parse(text, FileId(0)).unwrap_or_else(|e| panic!("{e:?}"))
+    }
+
+    #[test]
+    fn ascii_draws_walls_markers_and_hero() {
+        let w = world("hero 1 2 west\ngrid\n######\n#1223#\n#....#\n######\n");
+        let mut w2 = w.clone();
+        w2.set_markers(2, 4, 12);
+        assert_eq!(
+            ascii(&w2),
+            "############\n##1 <22 3 ##\n##. . . + ##\n############\nhero at (1, 2) facing west, 2 markers here\n"
+        );
+        let mut w3 = w;
+        w3.set_hero(2, 1, Dir::North);
+        assert!(ascii(&w3).contains("##^ . . . ##"));
+        assert!(ascii(&w3).ends_with("facing north, 0 markers here\n"));
+    }
+
+    fn balanced(svg: &str) -> bool {
+        let open = svg.matches("<g ").count() + svg.matches("<g>").count();
+        open == svg.matches("</g>").count()
+            && svg.starts_with("<svg ")
+            && svg.trim_end().ends_with("</svg>")
+    }
+
+    #[test]
+    fn static_svg_shows_the_last_frame() {
+        let w = world("hero 1 1 south\ngrid\n#####\n#.3.#\n#####\n");
+        let s = svg(std::slice::from_ref(&w), false);
+        assert!(balanced(&s), "{s}");
+        assert!(!s.contains("<animate"));
+        assert_eq!(
+            s.matches("<rect").count(),
+            1 + 12,
+            "background and 12 walls"
+        );
+        assert!(s.contains(">3</text>"));
+        assert!(s.contains("translate(48,48)") && s.contains("rotate(180)"));
+        assert!(svg(&[], true).starts_with("<svg"));
+    }
+
+    #[test]
+    fn animated_svg_follows_the_trajectory() {
+        let text = "hero 2 2 east\ngrid\n########\n#...#..#\n#..1#1.#\n#...#..#\n#...#..#\n#...#..#\n#...#..#\n########\n";
+        let mut k = Karel::new(Task::DoorKey);
+        k.set_recording(true);
+        k.reset_state(&world(text));
+        for s in ["move", "pickUp", "move", "turnRight"] {
+            k.skill(KAREL.skill_id(s).unwrap_or(0), &[0]);
+        }
+        let frames = k.frames();
+        assert_eq!(frames.len(), 5);
+        let s = svg(frames, true);
+        assert!(balanced(&s), "{s}");
+        assert!(
+            s.contains(r#"type="translate" values="80,80;112,80;144,80""#),
+            "{s}"
+        );
+        assert!(s.contains(r#"type="rotate" values="90;180""#), "{s}");
+        // The key disappears after frame 2, the door cells after frame 2 too.
+        assert_eq!(
+            s.matches(r#"values="visible;hidden""#).count(),
+            3,
+            "key and two door cells"
+        );
+        assert!(s.contains("<title>Karel: doorKey</title>"));
+        // The final state alone has an open door.
+        let last = svg(frames, false);
+        assert_eq!(
+            last.matches("<rect").count(),
+            s.matches("<rect").count() - 2
+        );
+    }
+}
