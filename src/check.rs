@@ -24,13 +24,32 @@ pub enum Place {
 #[derive(Clone, Debug, thiserror::Error)]
 pub enum CheckError {
     #[error("unknown name")]
-    UnknownCallable { name: String, span: Span, place: Place, suggestion: Option<String> },
+    UnknownCallable {
+        name: String,
+        span: Span,
+        place: Place,
+        suggestion: Option<String>,
+    },
     #[error("unknown object")]
-    UnknownObject { name: String, span: Span, suggestion: Option<String>, objects: Vec<String> },
+    UnknownObject {
+        name: String,
+        span: Span,
+        suggestion: Option<String>,
+        objects: Vec<String>,
+    },
     #[error("unknown type")]
-    UnknownType { name: String, span: Span, suggestion: Option<String> },
+    UnknownType {
+        name: String,
+        span: Span,
+        suggestion: Option<String>,
+    },
     #[error("duplicate definition")]
-    Duplicate { what: &'static str, name: String, span: Span, first: Span },
+    Duplicate {
+        what: &'static str,
+        name: String,
+        span: Span,
+        first: Span,
+    },
     #[error("recursion")]
     Recursion { chain: Vec<String>, span: Span },
     #[error("no domain")]
@@ -42,19 +61,45 @@ pub enum CheckError {
     #[error("call chain too deep")]
     CallTooDeep { name: String, span: Span },
     #[error("missing parameter type")]
-    MissingParamType { name: String, span: Span, types: Vec<String> },
+    MissingParamType {
+        name: String,
+        span: Span,
+        types: Vec<String>,
+    },
     #[error("wrong number of arguments")]
-    Arity { what: &'static str, name: String, expected: usize, found: usize, span: Span, decl: Span },
+    Arity {
+        what: &'static str,
+        name: String,
+        expected: usize,
+        found: usize,
+        span: Span,
+        decl: Span,
+    },
     #[error("wrong object type")]
-    WrongType { arg: String, expected: String, found: String, callee: String, span: Span },
+    WrongType {
+        arg: String,
+        expected: String,
+        found: String,
+        callee: String,
+        span: Span,
+    },
     #[error("not a predicate")]
-    NotAPredicate { name: String, what: &'static str, span: Span },
+    NotAPredicate {
+        name: String,
+        what: &'static str,
+        span: Span,
+    },
     #[error("not a statement")]
     NotAStatement { name: String, span: Span },
     #[error("bad annotation")]
     BadAnnotation { span: Span },
     #[error("declared but not implemented")]
-    NotImplemented { what: &'static str, name: String, domain: &'static str, span: Span },
+    NotImplemented {
+        what: &'static str,
+        name: String,
+        domain: &'static str,
+        span: Span,
+    },
     #[error("hole outside a sketch")]
     HoleOutsideSketch { span: Span },
     #[error("too many parameters")]
@@ -64,7 +109,11 @@ pub enum CheckError {
 }
 
 fn quote_list(items: &[String]) -> String {
-    items.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+    items
+        .iter()
+        .map(|s| format!("`{s}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 impl IntoDiagnostic for CheckError {
@@ -241,7 +290,12 @@ struct Checker<'a> {
 }
 
 /// Check loaded modules against a domain. `env` is the domain named by `--env`, if any.
-pub fn check(modules: &[LoadedModule], env: Option<&'static DomainInfo>, env_span: Span, opts: CheckOptions) -> (Option<Program>, Vec<Diagnostic>) {
+pub fn check(
+    modules: &[LoadedModule],
+    env: Option<&'static DomainInfo>,
+    env_span: Span,
+    opts: CheckOptions,
+) -> (Option<Program>, Vec<Diagnostic>) {
     let mut c = Checker {
         errors: Vec::new(),
         scope: Scope {
@@ -262,7 +316,10 @@ pub fn check(modules: &[LoadedModule], env: Option<&'static DomainInfo>, env_spa
         for item in &m.ast.items {
             if let Item::Domain(name, _) = item {
                 match find_domain(&name.name) {
-                    None => c.errors.push(CheckError::UnknownDomain { name: name.name.clone(), span: name.span }),
+                    None => c.errors.push(CheckError::UnknownDomain {
+                        name: name.name.clone(),
+                        span: name.span,
+                    }),
                     // Only one domain exists so far; when there are several, a program that
                     // brings in two of them must be rejected here.
                     Some(d) => c.domain = Some(d),
@@ -276,8 +333,11 @@ pub fn check(modules: &[LoadedModule], env: Option<&'static DomainInfo>, env_spa
         let is_domain = m.ast.items.iter().any(|i| matches!(i, Item::Domain(..)));
         for item in &m.ast.items {
             match item {
-                Item::Type(..) | Item::Object { .. } | Item::Pred(_) | Item::Skill(_) if !is_domain => {
-                    c.errors.push(CheckError::DeclOutsideDomain { span: item.span() });
+                Item::Type(..) | Item::Object { .. } | Item::Pred(_) | Item::Skill(_)
+                    if !is_domain =>
+                {
+                    c.errors
+                        .push(CheckError::DeclOutsideDomain { span: item.span() });
                 }
                 _ => {}
             }
@@ -297,7 +357,10 @@ pub fn check(modules: &[LoadedModule], env: Option<&'static DomainInfo>, env_spa
             }
             if let Item::Stmt(s) = item {
                 if !m.is_main {
-                    c.errors.push(CheckError::StmtInLibrary { module: m.name.clone(), span: s.span });
+                    c.errors.push(CheckError::StmtInLibrary {
+                        module: m.name.clone(),
+                        span: s.span,
+                    });
                 }
             }
         }
@@ -307,7 +370,12 @@ pub fn check(modules: &[LoadedModule], env: Option<&'static DomainInfo>, env_spa
     let mut call_graph: Vec<Vec<(u32, Span)>> = Vec::with_capacity(defs.len());
     for d in &defs {
         // The checked signature: unknown types are blank there, so their uses raise no more errors.
-        c.params = c.scope.procs.get(&d.name.name).map(|p| p.params.clone()).unwrap_or_default();
+        c.params = c
+            .scope
+            .procs
+            .get(&d.name.name)
+            .map(|p| p.params.clone())
+            .unwrap_or_default();
         c.calls.clear();
         let body = c.block(&d.body);
         call_graph.push(std::mem::take(&mut c.calls));
@@ -331,9 +399,17 @@ pub fn check(modules: &[LoadedModule], env: Option<&'static DomainInfo>, env_spa
     }
     // 4. No recursion, bounded call depth.
     c.check_calls(&defs, &call_graph);
-    let diags: Vec<Diagnostic> = c.errors.into_iter().map(IntoDiagnostic::into_diagnostic).collect();
+    let diags: Vec<Diagnostic> = c
+        .errors
+        .into_iter()
+        .map(IntoDiagnostic::into_diagnostic)
+        .collect();
     let program = match c.domain {
-        Some(domain) if !crate::diag::has_errors(&diags) => Some(Program { domain, procs, body }),
+        Some(domain) if !crate::diag::has_errors(&diags) => Some(Program {
+            domain,
+            procs,
+            body,
+        }),
         _ => None,
     };
     (program, diags)
@@ -346,15 +422,17 @@ impl Checker<'_> {
             _ => None,
         });
         for item in &m.ast.items {
-            match item {
-                Item::Type(name, _) => {
-                    if let Some(first) = self.scope.types.get(&name.name) {
-                        self.errors.push(CheckError::Duplicate { what: "type", name: name.name.clone(), span: name.span, first: *first });
-                    } else {
-                        self.scope.types.insert(name.name.clone(), name.span);
-                    }
+            if let Item::Type(name, _) = item {
+                if let Some(first) = self.scope.types.get(&name.name) {
+                    self.errors.push(CheckError::Duplicate {
+                        what: "type",
+                        name: name.name.clone(),
+                        span: name.span,
+                        first: *first,
+                    });
+                } else {
+                    self.scope.types.insert(name.name.clone(), name.span);
                 }
-                _ => {}
             }
         }
         for item in &m.ast.items {
@@ -363,27 +441,60 @@ impl Checker<'_> {
                     self.known_type(ty);
                     let host = info.and_then(|d| d.object_id(&name.name));
                     if host.is_none() {
-                        self.errors.push(CheckError::NotImplemented { what: "object", name: name.name.clone(), domain: info.map_or("?", |d| d.name), span: name.span });
+                        self.errors.push(CheckError::NotImplemented {
+                            what: "object",
+                            name: name.name.clone(),
+                            domain: info.map_or("?", |d| d.name),
+                            span: name.span,
+                        });
                     }
                     if let Some((_, _, first)) = self.scope.objects.get(&name.name) {
-                        self.errors.push(CheckError::Duplicate { what: "object", name: name.name.clone(), span: name.span, first: *first });
+                        self.errors.push(CheckError::Duplicate {
+                            what: "object",
+                            name: name.name.clone(),
+                            span: name.span,
+                            first: *first,
+                        });
                     } else {
-                        self.scope.objects.insert(name.name.clone(), (ty.name.clone(), host.unwrap_or(0), name.span));
+                        self.scope.objects.insert(
+                            name.name.clone(),
+                            (ty.name.clone(), host.unwrap_or(0), name.span),
+                        );
                     }
                 }
                 Item::Pred(sig) | Item::Skill(sig) => {
                     let is_pred = matches!(item, Item::Pred(_));
                     let what = if is_pred { "predicate" } else { "skill" };
-                    let host = info.and_then(|d| if is_pred { d.predicate_id(&sig.name.name) } else { d.skill_id(&sig.name.name) });
+                    let host = info.and_then(|d| {
+                        if is_pred {
+                            d.predicate_id(&sig.name.name)
+                        } else {
+                            d.skill_id(&sig.name.name)
+                        }
+                    });
                     if host.is_none() {
-                        self.errors.push(CheckError::NotImplemented { what, name: sig.name.name.clone(), domain: info.map_or("?", |d| d.name), span: sig.name.span });
+                        self.errors.push(CheckError::NotImplemented {
+                            what,
+                            name: sig.name.name.clone(),
+                            domain: info.map_or("?", |d| d.name),
+                            span: sig.name.span,
+                        });
                     }
                     let params = self.param_types(&sig.params, sig.span);
                     if let Some(first) = self.first_definition(&sig.name.name) {
-                        self.errors.push(CheckError::Duplicate { what, name: sig.name.name.clone(), span: sig.name.span, first });
+                        self.errors.push(CheckError::Duplicate {
+                            what,
+                            name: sig.name.name.clone(),
+                            span: sig.name.span,
+                            first,
+                        });
                         continue;
                     }
-                    let s = Sig { params, host: host.unwrap_or(0), span: sig.span };
+                    let s = Sig {
+                        params,
+                        host: host.unwrap_or(0),
+                        span: sig.span,
+                    };
                     if is_pred {
                         self.scope.preds.insert(sig.name.name.clone(), s);
                     } else {
@@ -408,8 +519,13 @@ impl Checker<'_> {
         if self.scope.types.contains_key(&ty.name) {
             return true;
         }
-        let suggestion = did_you_mean(&ty.name, self.scope.types.keys().map(String::as_str)).map(str::to_string);
-        self.errors.push(CheckError::UnknownType { name: ty.name.clone(), span: ty.span, suggestion });
+        let suggestion =
+            did_you_mean(&ty.name, self.scope.types.keys().map(String::as_str)).map(str::to_string);
+        self.errors.push(CheckError::UnknownType {
+            name: ty.name.clone(),
+            span: ty.span,
+            suggestion,
+        });
         false
     }
 
@@ -421,7 +537,12 @@ impl Checker<'_> {
         let mut out = Vec::new();
         for p in params {
             if let Some(first) = seen.get(p.name.name.as_str()) {
-                self.errors.push(CheckError::Duplicate { what: "parameter", name: p.name.name.clone(), span: p.name.span, first: *first });
+                self.errors.push(CheckError::Duplicate {
+                    what: "parameter",
+                    name: p.name.name.clone(),
+                    span: p.name.span,
+                    first: *first,
+                });
             }
             seen.insert(&p.name.name, p.name.span);
             match &p.ty {
@@ -433,7 +554,11 @@ impl Checker<'_> {
                 None => {
                     let mut types: Vec<String> = self.scope.types.keys().cloned().collect();
                     types.sort();
-                    self.errors.push(CheckError::MissingParamType { name: p.name.name.clone(), span: p.span, types });
+                    self.errors.push(CheckError::MissingParamType {
+                        name: p.name.name.clone(),
+                        span: p.span,
+                        types,
+                    });
                     out.push(String::new());
                 }
             }
@@ -444,15 +569,37 @@ impl Checker<'_> {
     fn declare_proc(&mut self, d: &ast::Def, index: u32) {
         let types = self.param_types(&d.params, d.name.span);
         if let Some(first) = self.first_definition(&d.name.name) {
-            self.errors.push(CheckError::Duplicate { what: "procedure", name: d.name.name.clone(), span: d.name.span, first });
+            self.errors.push(CheckError::Duplicate {
+                what: "procedure",
+                name: d.name.name.clone(),
+                span: d.name.span,
+                first,
+            });
             return;
         }
-        let params = d.params.iter().zip(types).map(|(p, t)| (p.name.name.clone(), t)).collect();
-        self.scope.procs.insert(d.name.name.clone(), ProcInfo { params, index, span: d.name.span });
+        let params = d
+            .params
+            .iter()
+            .zip(types)
+            .map(|(p, t)| (p.name.name.clone(), t))
+            .collect();
+        self.scope.procs.insert(
+            d.name.name.clone(),
+            ProcInfo {
+                params,
+                index,
+                span: d.name.span,
+            },
+        );
     }
 
     fn no_domain(&mut self, span: Span) {
-        if self.domain.is_none() && !self.errors.iter().any(|e| matches!(e, CheckError::NoDomain { .. })) {
+        if self.domain.is_none()
+            && !self
+                .errors
+                .iter()
+                .any(|e| matches!(e, CheckError::NoDomain { .. }))
+        {
             self.errors.push(CheckError::NoDomain { span });
         }
     }
@@ -466,7 +613,11 @@ impl Checker<'_> {
             StmtKind::While { cond, body } => {
                 let cond = self.cond(cond);
                 let body = self.block(body);
-                Some(Node::While { cond: cond?, body, span: s.span })
+                Some(Node::While {
+                    cond: cond?,
+                    body,
+                    span: s.span,
+                })
             }
             StmtKind::If { arms, otherwise } => {
                 let mut out = Vec::new();
@@ -479,17 +630,28 @@ impl Checker<'_> {
                         None => ok = false,
                     }
                 }
-                let otherwise = otherwise.as_ref().map(|b| self.block(b)).unwrap_or_default();
-                ok.then_some(Node::If { arms: out, otherwise, span: s.span })
+                let otherwise = otherwise
+                    .as_ref()
+                    .map(|b| self.block(b))
+                    .unwrap_or_default();
+                ok.then_some(Node::If {
+                    arms: out,
+                    otherwise,
+                    span: s.span,
+                })
             }
             StmtKind::Call(call) => self.call_stmt(call),
             StmtKind::Skip => Some(Node::Skip { span: s.span }),
             StmtKind::Return => Some(Node::Return { span: s.span }),
             StmtKind::Hole(name) => {
                 if self.opts.sketch {
-                    Some(Node::Hole { name: name.as_ref().map(|n| n.name.clone()), span: s.span })
+                    Some(Node::Hole {
+                        name: name.as_ref().map(|n| n.name.clone()),
+                        span: s.span,
+                    })
                 } else {
-                    self.errors.push(CheckError::HoleOutsideSketch { span: s.span });
+                    self.errors
+                        .push(CheckError::HoleOutsideSketch { span: s.span });
                     None
                 }
             }
@@ -498,7 +660,8 @@ impl Checker<'_> {
         let mut post = Vec::new();
         for a in &s.annotations {
             if !is_literal_conjunction(&a.cond) {
-                self.errors.push(CheckError::BadAnnotation { span: a.cond.span });
+                self.errors
+                    .push(CheckError::BadAnnotation { span: a.cond.span });
                 continue;
             }
             if let Some(c) = self.cond(&a.cond) {
@@ -510,7 +673,11 @@ impl Checker<'_> {
         }
         let node = node?;
         if self.opts.keep_annotations && (!pre.is_empty() || !post.is_empty()) {
-            Some(Node::Checked { pre, post, node: Box::new(node) })
+            Some(Node::Checked {
+                pre,
+                post,
+                node: Box::new(node),
+            })
         } else {
             Some(node)
         }
@@ -525,19 +692,34 @@ impl Checker<'_> {
                     (s.params.clone(), s.host, s.span)
                 };
                 let args = self.args(call, "skill", &types, decl)?;
-                Some(Node::Skill { id: host, args, span: call.span })
+                Some(Node::Skill {
+                    id: host,
+                    args,
+                    span: call.span,
+                })
             }
             Some(Callable::Proc) => {
                 let (types, index, decl): (Vec<String>, u32, Span) = {
                     let p = &self.scope.procs[name];
-                    (p.params.iter().map(|(_, t)| t.clone()).collect(), p.index, p.span)
+                    (
+                        p.params.iter().map(|(_, t)| t.clone()).collect(),
+                        p.index,
+                        p.span,
+                    )
                 };
                 let args = self.args(call, "procedure", &types, decl)?;
                 self.calls.push((index, call.span));
-                Some(Node::Call { proc: index, args, span: call.span })
+                Some(Node::Call {
+                    proc: index,
+                    args,
+                    span: call.span,
+                })
             }
             Some(Callable::Pred) => {
-                self.errors.push(CheckError::NotAStatement { name: name.to_string(), span: call.name.span });
+                self.errors.push(CheckError::NotAStatement {
+                    name: name.to_string(),
+                    span: call.name.span,
+                });
                 None
             }
             None => {
@@ -545,15 +727,31 @@ impl Checker<'_> {
                 if self.domain.is_none() && self.scope.procs.is_empty() {
                     return None;
                 }
-                let candidates = self.scope.skills.keys().chain(self.scope.procs.keys()).map(String::as_str);
+                let candidates = self
+                    .scope
+                    .skills
+                    .keys()
+                    .chain(self.scope.procs.keys())
+                    .map(String::as_str);
                 let suggestion = did_you_mean(name, candidates).map(str::to_string);
-                self.errors.push(CheckError::UnknownCallable { name: name.to_string(), span: call.name.span, place: Place::Statement, suggestion });
+                self.errors.push(CheckError::UnknownCallable {
+                    name: name.to_string(),
+                    span: call.name.span,
+                    place: Place::Statement,
+                    suggestion,
+                });
                 None
             }
         }
     }
 
-    fn args(&mut self, call: &ast::Call, what: &'static str, types: &[String], decl: Span) -> Option<Args> {
+    fn args(
+        &mut self,
+        call: &ast::Call,
+        what: &'static str,
+        types: &[String],
+        decl: Span,
+    ) -> Option<Args> {
         if call.args.len() != types.len() {
             self.errors.push(CheckError::Arity {
                 what,
@@ -573,11 +771,26 @@ impl Checker<'_> {
             } else if let Some((ty, host, _)) = self.scope.objects.get(&a.name) {
                 Some((Arg::object(*host), ty.clone()))
             } else {
-                let candidates = self.params.iter().map(|(n, _)| n.as_str()).chain(self.scope.objects.keys().map(String::as_str));
+                let candidates = self
+                    .params
+                    .iter()
+                    .map(|(n, _)| n.as_str())
+                    .chain(self.scope.objects.keys().map(String::as_str));
                 let suggestion = did_you_mean(&a.name, candidates).map(str::to_string);
-                let mut objects: Vec<String> = self.scope.objects.keys().cloned().chain(self.params.iter().map(|(n, _)| n.clone())).collect();
+                let mut objects: Vec<String> = self
+                    .scope
+                    .objects
+                    .keys()
+                    .cloned()
+                    .chain(self.params.iter().map(|(n, _)| n.clone()))
+                    .collect();
                 objects.sort();
-                self.errors.push(CheckError::UnknownObject { name: a.name.clone(), span: a.span, suggestion, objects });
+                self.errors.push(CheckError::UnknownObject {
+                    name: a.name.clone(),
+                    span: a.span,
+                    suggestion,
+                    objects,
+                });
                 ok = false;
                 None
             };
@@ -596,7 +809,8 @@ impl Checker<'_> {
             }
         }
         if out.len() > MAX_ARGS {
-            self.errors.push(CheckError::TooManyParams { span: call.span });
+            self.errors
+                .push(CheckError::TooManyParams { span: call.span });
             return None;
         }
         ok.then(|| Args::new(&out))
@@ -610,7 +824,11 @@ impl Checker<'_> {
                 let conds: Vec<Option<ir::Cond>> = parts.iter().map(|p| self.cond(p)).collect();
                 let conds: Option<Vec<ir::Cond>> = conds.into_iter().collect();
                 let conds = conds?;
-                Some(if matches!(c.kind, CondKind::And(_)) { ir::Cond::And(conds) } else { ir::Cond::Or(conds) })
+                Some(if matches!(c.kind, CondKind::And(_)) {
+                    ir::Cond::And(conds)
+                } else {
+                    ir::Cond::Or(conds)
+                })
             }
             CondKind::Pred(call) => {
                 let name = call.name.name.as_str();
@@ -624,20 +842,33 @@ impl Checker<'_> {
                         Some(ir::Cond::Pred { id: host, args })
                     }
                     Some(Callable::Skill) => {
-                        self.errors.push(CheckError::NotAPredicate { name: name.to_string(), what: "skill", span: call.name.span });
+                        self.errors.push(CheckError::NotAPredicate {
+                            name: name.to_string(),
+                            what: "skill",
+                            span: call.name.span,
+                        });
                         None
                     }
                     Some(Callable::Proc) => {
-                        self.errors.push(CheckError::NotAPredicate { name: name.to_string(), what: "procedure", span: call.name.span });
+                        self.errors.push(CheckError::NotAPredicate {
+                            name: name.to_string(),
+                            what: "procedure",
+                            span: call.name.span,
+                        });
                         None
                     }
                     None => {
                         self.no_domain(call.span);
-                        if self.domain.is_none() {
-                            return None;
-                        }
-                        let suggestion = did_you_mean(name, self.scope.preds.keys().map(String::as_str)).map(str::to_string);
-                        self.errors.push(CheckError::UnknownCallable { name: name.to_string(), span: call.name.span, place: Place::Condition, suggestion });
+                        self.domain?;
+                        let suggestion =
+                            did_you_mean(name, self.scope.preds.keys().map(String::as_str))
+                                .map(str::to_string);
+                        self.errors.push(CheckError::UnknownCallable {
+                            name: name.to_string(),
+                            span: call.name.span,
+                            place: Place::Condition,
+                            suggestion,
+                        });
                         None
                     }
                 }
@@ -689,9 +920,18 @@ impl Checker<'_> {
                     depth[node] = d;
                     state[node] = 2;
                     path.pop();
-                    if d > MAX_CALL_DEPTH && !reported_deep && !self.errors.iter().any(|e| matches!(e, CheckError::Recursion { .. })) {
+                    if d > MAX_CALL_DEPTH
+                        && !reported_deep
+                        && !self
+                            .errors
+                            .iter()
+                            .any(|e| matches!(e, CheckError::Recursion { .. }))
+                    {
                         reported_deep = true;
-                        self.errors.push(CheckError::CallTooDeep { name: defs[node].name.name.clone(), span: defs[node].name.span });
+                        self.errors.push(CheckError::CallTooDeep {
+                            name: defs[node].name.name.clone(),
+                            span: defs[node].name.span,
+                        });
                     }
                 }
             }

@@ -228,7 +228,9 @@ pub fn render(map: &SourceMap, diags: &[Diagnostic], color: ColorChoice) -> Stri
             ColorChoice::Always => {
                 let mut buf = termcolor_buffer();
                 match term::emit_to_write_style(&mut buf, &config, &files, &cd) {
-                    Ok(()) => String::from_utf8(buf.into_inner()).map_err(|_| FilesError::FileMissing),
+                    Ok(()) => {
+                        String::from_utf8(buf.into_inner()).map_err(|_| FilesError::FileMissing)
+                    }
                     Err(e) => Err(e),
                 }
             }
@@ -312,13 +314,15 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     for (i, row) in d.iter_mut().enumerate() {
         row[0] = i;
     }
-    for j in 0..=m {
-        d[0][j] = j;
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
     }
     for i in 1..=n {
         for j in 1..=m {
             let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut v = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            let mut v = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
             if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
                 v = v.min(d[i - 2][j - 2] + 1);
             }
@@ -330,7 +334,10 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 
 /// The closest candidate to `name`, if it is close enough to be a plausible typo. Underscores are
 /// ignored, so `turn_left` finds `turnLeft`.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let squash = |s: &str| s.replace('_', "");
     let target = squash(name);
     let limit = (target.chars().count() / 3).clamp(1, 3);

@@ -215,7 +215,9 @@ impl<D: Domain + ?Sized, O: Observer + ?Sized> Machine<'_, D, O> {
                     other => return other,
                 }
             },
-            Node::If { arms, otherwise, .. } => {
+            Node::If {
+                arms, otherwise, ..
+            } => {
                 for (c, body) in arms {
                     if self.cond(c, frame) {
                         return self.block(body, frame);
@@ -243,7 +245,11 @@ impl<D: Domain + ?Sized, O: Observer + ?Sized> Machine<'_, D, O> {
                 let span = node_span(node);
                 for (c, at) in pre {
                     if !self.cond(c, frame) {
-                        self.violation = Some(Violation { annotation: *at, statement: span, is_pre: true });
+                        self.violation = Some(Violation {
+                            annotation: *at,
+                            statement: span,
+                            is_pre: true,
+                        });
                         return Flow::Stop(Termination::Annotation);
                     }
                 }
@@ -251,7 +257,11 @@ impl<D: Domain + ?Sized, O: Observer + ?Sized> Machine<'_, D, O> {
                 if matches!(flow, Flow::Normal) {
                     for (c, at) in post {
                         if !self.cond(c, frame) {
-                            self.violation = Some(Violation { annotation: *at, statement: span, is_pre: false });
+                            self.violation = Some(Violation {
+                                annotation: *at,
+                                statement: span,
+                                is_pre: false,
+                            });
                             return Flow::Stop(Termination::Annotation);
                         }
                     }

@@ -101,7 +101,9 @@ impl Printer<'_> {
                 break;
             }
             let start = c.span.start as usize;
-            if !self.at_block_start && ((first && force_blank) || self.blank_between(self.last_end, start)) {
+            if !self.at_block_start
+                && ((first && force_blank) || self.blank_between(self.last_end, start))
+            {
                 self.blank();
             }
             first = false;
@@ -112,7 +114,10 @@ impl Printer<'_> {
             self.next += 1;
             self.at_block_start = false;
         }
-        if !self.at_block_start && pos < self.src.len() && ((first && force_blank) || self.blank_between(self.last_end, pos)) {
+        if !self.at_block_start
+            && pos < self.src.len()
+            && ((first && force_blank) || self.blank_between(self.last_end, pos))
+        {
             self.blank();
         }
     }
@@ -172,10 +177,15 @@ impl Printer<'_> {
                 self.out.push(';');
             }
             Item::Object { name, ty, .. } => {
-                self.out.push_str(&format!("object {}: {};", name.name, ty.name));
+                self.out
+                    .push_str(&format!("object {}: {};", name.name, ty.name));
             }
             Item::Pred(sig) | Item::Skill(sig) => {
-                self.out.push_str(if matches!(item, Item::Pred(_)) { "pred " } else { "skill " });
+                self.out.push_str(if matches!(item, Item::Pred(_)) {
+                    "pred "
+                } else {
+                    "skill "
+                });
                 self.out.push_str(&sig.name.name);
                 self.params(&sig.params);
                 self.out.push(';');
@@ -222,7 +232,8 @@ impl Printer<'_> {
             }
             StmtKind::If { arms, otherwise } => {
                 for (i, (c, b)) in arms.iter().enumerate() {
-                    self.out.push_str(if i == 0 { "if (" } else { " else if (" });
+                    self.out
+                        .push_str(if i == 0 { "if (" } else { " else if (" });
                     self.cond(c, 0);
                     self.out.push_str(") ");
                     self.block(b);
@@ -349,7 +360,10 @@ mod tests {
     #[test]
     fn parentheses_are_minimal() {
         let once = fmt("if ((a() or b()) and not (c() and d()) and (e())) skip;");
-        assert_eq!(once, "if ((a() or b()) and not (c() and d()) and e()) {\n    skip;\n}\n");
+        assert_eq!(
+            once,
+            "if ((a() or b()) and not (c() and d()) and e()) {\n    skip;\n}\n"
+        );
         assert_eq!(fmt(&once), once);
     }
 }

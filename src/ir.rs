@@ -26,7 +26,10 @@ impl Arg {
         if self.0 & Self::PARAM == 0 {
             self.0
         } else {
-            frame.get((self.0 & !Self::PARAM) as usize).copied().unwrap_or(0)
+            frame
+                .get((self.0 & !Self::PARAM) as usize)
+                .copied()
+                .unwrap_or(0)
         }
     }
 }
@@ -60,8 +63,8 @@ impl Args {
     #[inline]
     pub fn resolve<'o>(&self, frame: &[Id], out: &'o mut [Id; MAX_ARGS]) -> &'o [Id] {
         let n = self.len as usize;
-        for i in 0..n {
-            out[i] = Arg(self.items[i]).resolve(frame);
+        for (slot, &a) in out.iter_mut().zip(&self.items[..n]) {
+            *slot = Arg(a).resolve(frame);
         }
         &out[..n]
     }
@@ -78,14 +81,37 @@ pub enum Cond {
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Node {
-    Skill { id: Id, args: Args, span: Span },
-    Call { proc: u32, args: Args, span: Span },
-    While { cond: Cond, body: Vec<Node>, span: Span },
-    If { arms: Vec<(Cond, Vec<Node>)>, otherwise: Vec<Node>, span: Span },
-    Skip { span: Span },
-    Return { span: Span },
+    Skill {
+        id: Id,
+        args: Args,
+        span: Span,
+    },
+    Call {
+        proc: u32,
+        args: Args,
+        span: Span,
+    },
+    While {
+        cond: Cond,
+        body: Vec<Node>,
+        span: Span,
+    },
+    If {
+        arms: Vec<(Cond, Vec<Node>)>,
+        otherwise: Vec<Node>,
+        span: Span,
+    },
+    Skip {
+        span: Span,
+    },
+    Return {
+        span: Span,
+    },
     /// A sketch hole (only in programs compiled as sketches).
-    Hole { name: Option<String>, span: Span },
+    Hole {
+        name: Option<String>,
+        span: Span,
+    },
     /// A statement with `@pre`/`@post` conditions (only kept when annotations are checked).
     Checked {
         pre: Vec<(Cond, Span)>,

@@ -1,5 +1,7 @@
 //! regusc: the ReGuS language toolchain.
 #![forbid(unsafe_code)]
+// Diagnostics are large, and returned only on the error path: boxing them buys nothing.
+#![allow(clippy::result_large_err)]
 
 pub mod ast;
 pub mod check;

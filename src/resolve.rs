@@ -38,7 +38,11 @@ pub enum ResolveError {
     #[error("import cycle")]
     Cycle { span: Span, chain: Vec<String> },
     #[error("cannot read module")]
-    Unreadable { name: String, span: Span, reason: String },
+    Unreadable {
+        name: String,
+        span: Span,
+        reason: String,
+    },
     #[error("too many modules")]
     TooMany { span: Span },
 }
@@ -81,6 +85,8 @@ impl IntoDiagnostic for ResolveError {
     }
 }
 
+type Imports = Vec<(String, Span)>;
+
 /// One loaded module.
 #[derive(Clone, Debug)]
 pub struct LoadedModule {
@@ -105,11 +111,7 @@ pub struct Loaded {
     pub diagnostics: Vec<Diagnostic>,
 }
 
-fn parse_into(
-    map: &SourceMap,
-    file: FileId,
-    diags: &mut Vec<Diagnostic>,
-) -> Module {
+fn parse_into(map: &SourceMap, file: FileId, diags: &mut Vec<Diagnostic>) -> Module {
     let (m, errs) = syntax::parse(map.text(file), file);
     diags.extend(errs.into_iter().map(IntoDiagnostic::into_diagnostic));
     m
@@ -126,7 +128,12 @@ fn imports(m: &Module) -> Vec<(String, Span)> {
 }
 
 /// Read a file's bytes into the source map; invalid UTF-8 becomes a diagnostic.
-pub fn add_file_bytes(map: &mut SourceMap, name: String, bytes: Vec<u8>, diags: &mut Vec<Diagnostic>) -> FileId {
+pub fn add_file_bytes(
+    map: &mut SourceMap,
+    name: String,
+    bytes: Vec<u8>,
+    diags: &mut Vec<Diagnostic>,
+) -> FileId {
     let next = FileId(map.len() as u32);
     let (text, err) = syntax::decode(bytes, next);
     let id = map.add(name, text);
@@ -138,7 +145,13 @@ pub fn add_file_bytes(map: &mut SourceMap, name: String, bytes: Vec<u8>, diags: 
 
 impl Loader {
     /// Load `main` (already in `map`) and everything it imports, transitively.
-    pub fn load(&self, map: &mut SourceMap, main: FileId, main_dir: Option<&Path>, pre_diags: Vec<Diagnostic>) -> Loaded {
+    pub fn load(
+        &self,
+        map: &mut SourceMap,
+        main: FileId,
+        main_dir: Option<&Path>,
+        pre_diags: Vec<Diagnostic>,
+    ) -> Loaded {
         let mut diags = pre_diags;
         let main_bad_utf8 = diags.iter().any(|d| d.code == "E0003");
         let main_ast = if main_bad_utf8 {
@@ -165,7 +178,8 @@ impl Loader {
         let mut by_name: HashMap<String, usize> = HashMap::new();
         // Iterative depth-first walk; `state[i]` is 1 while module i is on the path, 2 when done.
         let mut state: Vec<u8> = vec![1];
-        let mut path: Vec<(usize, Vec<(String, Span)>, usize)> = vec![(0, imports(&modules[0].ast), 0)];
+        // (module index, its imports, the next import to follow)
+        let mut path: Vec<(usize, Imports, usize)> = vec![(0, imports(&modules[0].ast), 0)];
         while let Some(top) = path.last_mut() {
             let (cur, list, next) = (top.0, &top.1, top.2);
             if next >= list.len() {
@@ -191,7 +205,11 @@ impl Loader {
                 diags.push(ResolveError::TooMany { span }.into_diagnostic());
                 break;
             }
-            let importer_dir = if modules[cur].is_main { main_dir.map(Path::to_path_buf) } else { None };
+            let importer_dir = if modules[cur].is_main {
+                main_dir.map(Path::to_path_buf)
+            } else {
+                None
+            };
             match self.find(map, &name, span, importer_dir.as_deref(), &mut diags) {
                 Some((file, domain_info)) => {
                     let ast = parse_into(map, file, &mut diags);
@@ -235,13 +253,20 @@ impl Loader {
         }
         let rel: PathBuf = name.split('.').collect::<PathBuf>().with_extension("regus");
         let mut searched = Vec::new();
-        let dirs = self.lib_dirs.iter().map(PathBuf::as_path).chain(importer_dir);
+        let dirs = self
+            .lib_dirs
+            .iter()
+            .map(PathBuf::as_path)
+            .chain(importer_dir);
         for dir in dirs {
             let p = dir.join(&rel);
             searched.push(p.display().to_string());
             if p.is_file() {
                 return match std::fs::read(&p) {
-                    Ok(bytes) => Some((add_file_bytes(map, p.display().to_string(), bytes, diags), None)),
+                    Ok(bytes) => Some((
+                        add_file_bytes(map, p.display().to_string(), bytes, diags),
+                        None,
+                    )),
                     Err(e) => {
                         diags.push(
                             ResolveError::Unreadable {

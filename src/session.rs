@@ -55,7 +55,12 @@ impl Session {
             Diagnostic::error("E0501", format!("cannot read `{}`: {e}", path.display()))
                 .with_hint("check the path")
         })?;
-        let id = resolve::add_file_bytes(&mut self.map, path.display().to_string(), bytes, &mut self.pending);
+        let id = resolve::add_file_bytes(
+            &mut self.map,
+            path.display().to_string(),
+            bytes,
+            &mut self.pending,
+        );
         if let Some(dir) = path.parent() {
             self.dirs.push((id, dir.to_path_buf()));
         }
@@ -70,19 +75,28 @@ impl Session {
             .find(|(f, _)| *f == main)
             .map(|(_, d)| d.clone());
         let pre = std::mem::take(&mut self.pending);
-        let (pre_main, pre_other): (Vec<_>, Vec<_>) =
-            pre.into_iter().partition(|d| d.span().map(|s| s.file) == Some(main));
-        let mut loaded = self.loader.load(&mut self.map, main, dir.as_deref(), pre_main);
+        let (pre_main, pre_other): (Vec<_>, Vec<_>) = pre
+            .into_iter()
+            .partition(|d| d.span().map(|s| s.file) == Some(main));
+        let mut loaded = self
+            .loader
+            .load(&mut self.map, main, dir.as_deref(), pre_main);
         loaded.diagnostics.extend(pre_other);
         let mut env_info = None;
         if let Some(env) = &self.env {
             match resolve::find_domain(env) {
                 Some(d) => {
                     env_info = Some(d);
-                    if !loaded.modules.iter().any(|m| m.domain.map(|x| x.name) == Some(d.name)) {
+                    if !loaded
+                        .modules
+                        .iter()
+                        .any(|m| m.domain.map(|x| x.name) == Some(d.name))
+                    {
                         let file = self.map.add(format!("<stdlib>/{}.regus", d.name), d.module);
                         let (ast, errs) = crate::syntax::parse(d.module, file);
-                        loaded.diagnostics.extend(errs.into_iter().map(diag::IntoDiagnostic::into_diagnostic));
+                        loaded
+                            .diagnostics
+                            .extend(errs.into_iter().map(diag::IntoDiagnostic::into_diagnostic));
                         loaded.modules.push(LoadedModule {
                             name: d.name.to_string(),
                             file,
@@ -95,11 +109,20 @@ impl Session {
                 None => loaded.diagnostics.push(unknown_env(env)),
             }
         }
-        let (program, check_diags) = check::check(&loaded.modules, env_info, Span::new(main, 0, 0), self.options);
+        let (program, check_diags) = check::check(
+            &loaded.modules,
+            env_info,
+            Span::new(main, 0, 0),
+            self.options,
+        );
         let mut diagnostics = loaded.diagnostics;
         diagnostics.extend(check_diags);
         diagnostics.sort_by_key(|d| d.span().map(|s| (s.file, s.start)));
-        let program = if diag::has_errors(&diagnostics) { None } else { program };
+        let program = if diag::has_errors(&diagnostics) {
+            None
+        } else {
+            program
+        };
         Compiled {
             program,
             diagnostics,
@@ -116,9 +139,10 @@ impl Session {
 /// The diagnostic for an `--env` that names no domain.
 pub fn unknown_env(env: &str) -> Diagnostic {
     let names: Vec<&str> = resolve::domains().iter().map(|d| d.name).collect();
-    Diagnostic::error("E0502", format!("unknown environment `{env}`"))
-        .with_hint(match diag::did_you_mean(env, names.iter().copied()) {
+    Diagnostic::error("E0502", format!("unknown environment `{env}`")).with_hint(
+        match diag::did_you_mean(env, names.iter().copied()) {
             Some(s) => format!("did you mean `{s}`?"),
             None => format!("the environments are: {}", names.join(", ")),
-        })
+        },
+    )
 }

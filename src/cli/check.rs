@@ -67,7 +67,11 @@ pub fn check(ctx: &Ctx, a: CheckArgs) -> u8 {
                     "checked {} file{}: no errors{}",
                     a.files.len(),
                     if a.files.len() == 1 { "" } else { "s" },
-                    if warnings > 0 { format!(", {warnings} warning(s)") } else { String::new() }
+                    if warnings > 0 {
+                        format!(", {warnings} warning(s)")
+                    } else {
+                        String::new()
+                    }
                 );
             } else {
                 eprintln!("{errors} error(s), {warnings} warning(s)");
@@ -94,7 +98,10 @@ pub fn fmt(ctx: &Ctx, a: FmtArgs) -> u8 {
         let (name, bytes) = if stdin {
             let mut buf = Vec::new();
             if let Err(e) = std::io::stdin().read_to_end(&mut buf) {
-                print_plain(ctx, &Diagnostic::error("E0501", format!("cannot read stdin: {e}")));
+                print_plain(
+                    ctx,
+                    &Diagnostic::error("E0501", format!("cannot read stdin: {e}")),
+                );
                 failed = true;
                 continue;
             }
@@ -105,7 +112,10 @@ pub fn fmt(ctx: &Ctx, a: FmtArgs) -> u8 {
                 Err(e) => {
                     print_plain(
                         ctx,
-                        &Diagnostic::error("E0501", format!("cannot read `{}`: {e}", file.display())),
+                        &Diagnostic::error(
+                            "E0501",
+                            format!("cannot read `{}`: {e}", file.display()),
+                        ),
                     );
                     failed = true;
                     continue;
@@ -127,7 +137,10 @@ pub fn fmt(ctx: &Ctx, a: FmtArgs) -> u8 {
                     if a.check {
                         unformatted.push(name);
                     } else if let Err(e) = std::fs::write(file, out) {
-                        print_plain(ctx, &Diagnostic::error("E0503", format!("cannot write `{name}`: {e}")));
+                        print_plain(
+                            ctx,
+                            &Diagnostic::error("E0503", format!("cannot write `{name}`: {e}")),
+                        );
                         failed = true;
                     }
                 }

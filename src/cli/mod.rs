@@ -99,5 +99,8 @@ pub fn main() -> ExitCode {
 /// Print a diagnostic that belongs to no source (bad flag values, unreadable files).
 pub(crate) fn print_plain(ctx: &Ctx, d: &Diagnostic) {
     let map = crate::span::SourceMap::new();
-    eprint!("{}", crate::diag::render(&map, std::slice::from_ref(d), ctx.color));
+    eprint!(
+        "{}",
+        crate::diag::render(&map, std::slice::from_ref(d), ctx.color)
+    );
 }

@@ -6,7 +6,7 @@ use crate::diag::{self, Diagnostic};
 use crate::domain::{Domain, Termination};
 use crate::eval::{self, Limits, Outcome, Trace};
 use crate::ir::Program;
-use crate::karel::{render, Karel, Task, World};
+use crate::karel::{render, resolve_task, Karel, Task, World, WorldSpans};
 use crate::session::Session;
 use crate::span::FileId;
 use rayon::prelude::*;
@@ -72,7 +72,13 @@ pub struct EvalArgs {
 }
 
 /// Compile `file`; on errors, show them and return the exit code.
-fn compile(ctx: &Ctx, c: &CompileArgs, file: &Path, annotations: bool, format: Format) -> Result<(Session, Program), u8> {
+fn compile(
+    ctx: &Ctx,
+    c: &CompileArgs,
+    file: &Path,
+    annotations: bool,
+    format: Format,
+) -> Result<(Session, Program), u8> {
     let mut s = new_session(c);
     s.options.keep_annotations = annotations;
     if let Some(env) = &c.env {
@@ -106,43 +112,79 @@ fn report(ctx: &Ctx, s: &Session, diags: &[Diagnostic], format: Format) {
     }
 }
 
-/// The task: the flag, else the world's, else the file's stem (up to its first dot).
-fn pick_task(ctx: &Ctx, flag: Option<&str>, world: Option<Task>, file: &Path) -> Result<Task, u8> {
-    if let Some(name) = flag {
-        return Task::from_name(name).ok_or_else(|| {
+/// The `--task` flag, if given (an unknown name is a usage error).
+fn task_flag(ctx: &Ctx, flag: Option<&str>) -> Result<Option<Task>, u8> {
+    let Some(name) = flag else { return Ok(None) };
+    match Task::from_name(name) {
+        Some(t) => Ok(Some(t)),
+        None => {
             let names: Vec<&str> = Task::ALL.iter().map(|t| t.name()).collect();
             let hint = match diag::did_you_mean(name, names.iter().copied()) {
                 Some(s) => format!("did you mean `{s}`?"),
                 None => format!("the tasks are: {}", names.join(", ")),
             };
-            print_plain(ctx, &Diagnostic::error("E0504", format!("unknown task `{name}`")).with_hint(hint));
-            2
-        });
+            print_plain(
+                ctx,
+                &Diagnostic::error("E0504", format!("unknown task `{name}`")).with_hint(hint),
+            );
+            Err(2)
+        }
     }
-    if let Some(t) = world {
-        return Ok(t);
-    }
-    let stem = file.file_name().and_then(|s| s.to_str()).unwrap_or("");
-    let stem = stem.split('.').next().unwrap_or("");
-    Task::from_name(stem).ok_or_else(|| {
-        let names: Vec<&str> = Task::ALL.iter().map(|t| t.name()).collect();
-        print_plain(
-            ctx,
-            &Diagnostic::error("E0505", "no task given")
-                .with_hint(format!("pass `--task T` (one of {})", names.join(", "))),
-        );
-        2
-    })
+}
+
+/// The task a program file's name suggests: its stem up to the first dot (`maze.regus`,
+/// `maze.leftwall.regus` → `maze`).
+fn stem_task(file: &Path) -> Option<Task> {
+    let name = file.file_name().and_then(|s| s.to_str()).unwrap_or("");
+    Task::from_name(name.split('.').next().unwrap_or(""))
+}
+
+fn no_task(ctx: &Ctx) -> u8 {
+    let names: Vec<&str> = Task::ALL.iter().map(|t| t.name()).collect();
+    print_plain(
+        ctx,
+        &Diagnostic::error("E0505", "no task given")
+            .with_hint(format!("pass `--task T` (one of {})", names.join(", "))),
+    );
+    2
+}
+
+/// Pick the task of a world: the flag, else the world's `task` line, else the program's stem; then
+/// check that the world has what the task reads.
+fn world_task(
+    w: &World,
+    spans: &WorldSpans,
+    flag: Option<Task>,
+    file: &Path,
+) -> Result<Task, Diagnostic> {
+    let requested = flag.or(if w.task.is_none() {
+        stem_task(file)
+    } else {
+        None
+    });
+    let task = resolve_task(w, spans, requested).map_err(diag::IntoDiagnostic::into_diagnostic)?;
+    task.check_world(w, spans)
+        .map_err(diag::IntoDiagnostic::into_diagnostic)?;
+    Ok(task)
 }
 
 /// Read and check a world file; its diagnostics are rendered against the session's source map.
-fn load_world(ctx: &Ctx, s: &mut Session, path: &Path, format: Format) -> Result<(World, FileId, crate::karel::WorldSpans), u8> {
+fn load_world(
+    ctx: &Ctx,
+    s: &mut Session,
+    path: &Path,
+    format: Format,
+) -> Result<(World, FileId, WorldSpans), u8> {
     let bytes = std::fs::read(path).map_err(|e| {
-        print_plain(ctx, &Diagnostic::error("E0501", format!("cannot read `{}`: {e}", path.display())));
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0501", format!("cannot read `{}`: {e}", path.display())),
+        );
         1u8
     })?;
     let mut pre = Vec::new();
-    let id = crate::resolve::add_file_bytes(&mut s.map, path.display().to_string(), bytes, &mut pre);
+    let id =
+        crate::resolve::add_file_bytes(&mut s.map, path.display().to_string(), bytes, &mut pre);
     if !pre.is_empty() {
         report(ctx, s, &pre, format);
         return Err(1);
@@ -171,9 +213,19 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
     };
     // Only Karel has runnable tasks so far; other domains add an arm here.
     if program.domain.name != "karel" {
-        print_plain(ctx, &Diagnostic::error("E0506", format!("no environment runs domain `{}` yet", program.domain.name)));
+        print_plain(
+            ctx,
+            &Diagnostic::error(
+                "E0506",
+                format!("no environment runs domain `{}` yet", program.domain.name),
+            ),
+        );
         return 2;
     }
+    let flag = match task_flag(ctx, a.task.as_deref()) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
     let world = match &a.world {
         Some(p) => match load_world(ctx, &mut s, p, a.format) {
             Ok(w) => Some(w),
@@ -181,20 +233,23 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
         },
         None => None,
     };
-    let task = match pick_task(ctx, a.task.as_deref(), world.as_ref().and_then(|w| w.0.task), &a.file) {
-        Ok(t) => t,
-        Err(code) => return code,
+    let task = match &world {
+        Some((w, _, spans)) => match world_task(w, spans, flag, &a.file) {
+            Ok(t) => t,
+            Err(d) => {
+                report(ctx, &s, &[d], a.format);
+                return 1;
+            }
+        },
+        None => match flag.or_else(|| stem_task(&a.file)) {
+            Some(t) => t,
+            None => return no_task(ctx),
+        },
     };
     let mut karel = Karel::new(task);
     karel.set_recording(a.render || a.svg.is_some());
     match &world {
-        Some((w, _, spans)) => {
-            if let Err(e) = task.check_world(w, spans) {
-                report(ctx, &s, &[diag::IntoDiagnostic::into_diagnostic(e)], a.format);
-                return 1;
-            }
-            karel.reset_state(w);
-        }
+        Some((w, _, _)) => karel.reset_state(w),
         None => karel.reset_seed(a.seed.unwrap_or(0)),
     }
     let mut trace = Trace::default();
@@ -206,15 +261,35 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
             render::svg(&[karel.world()], false)
         };
         if let Err(e) = std::fs::write(path, svg) {
-            print_plain(ctx, &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", path.display())));
+            print_plain(
+                ctx,
+                &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", path.display())),
+            );
             return 1;
         }
     }
     let violation = outcome.violation.map(|v| {
-        Diagnostic::error("E0301", format!("{} violated", if v.is_pre { "precondition" } else { "postcondition" }))
-            .with_label(v.annotation, "this condition does not hold")
-            .with_secondary(v.statement, if v.is_pre { "on entry to this statement" } else { "on exit from this statement" })
-            .with_hint("the annotation does not describe every state this run meets")
+        Diagnostic::error(
+            "E0301",
+            format!(
+                "{} violated",
+                if v.is_pre {
+                    "precondition"
+                } else {
+                    "postcondition"
+                }
+            ),
+        )
+        .with_label(v.annotation, "this condition does not hold")
+        .with_secondary(
+            v.statement,
+            if v.is_pre {
+                "on entry to this statement"
+            } else {
+                "on exit from this statement"
+            },
+        )
+        .with_hint("the annotation does not describe every state this run meets")
     });
     let start = match &world {
         Some((_, id, _)) => json!({ "world": s.map.name(*id) }),
@@ -270,7 +345,12 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
                 }
                 if a.render {
                     if let Some(f) = frames.get(i + 1) {
-                        println!("after step {} ({}):\n{}", i + 1, program.skill_name(t.skill), render::ascii(f));
+                        println!(
+                            "after step {} ({}):\n{}",
+                            i + 1,
+                            program.skill_name(t.skill),
+                            render::ascii(f)
+                        );
                     }
                 }
             }
@@ -322,7 +402,9 @@ fn collect_worlds(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Diagnostic> {
     for p in paths {
         if p.is_dir() {
             let mut found: Vec<PathBuf> = std::fs::read_dir(p)
-                .map_err(|e| Diagnostic::error("E0501", format!("cannot read `{}`: {e}", p.display())))?
+                .map_err(|e| {
+                    Diagnostic::error("E0501", format!("cannot read `{}`: {e}", p.display()))
+                })?
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|f| f.extension().is_some_and(|x| x == "world"))
                 .collect();
@@ -346,9 +428,21 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
         Err(code) => return code,
     };
     if program.domain.name != "karel" {
-        print_plain(ctx, &Diagnostic::error("E0506", format!("no environment runs domain `{}` yet", program.domain.name)));
+        print_plain(
+            ctx,
+            &Diagnostic::error(
+                "E0506",
+                format!("no environment runs domain `{}` yet", program.domain.name),
+            ),
+        );
         return 2;
     }
+    let flag = match task_flag(ctx, a.task.as_deref()) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    // Every episode runs the same task: the flag's, else the first world's, else the file stem's.
+    let mut task = flag;
     let mut worlds: Vec<(World, FileId)> = Vec::new();
     let starts: Vec<Start> = if a.worlds.is_empty() {
         let text = a.seeds.as_deref().unwrap_or("0..1000");
@@ -374,10 +468,10 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
         for f in &files {
             match load_world(ctx, &mut s, f, a.format) {
                 Ok((w, id, spans)) => {
-                    let t = w.task.or_else(|| a.task.as_deref().and_then(Task::from_name));
-                    if let Some(t) = t {
-                        if let Err(e) = t.check_world(&w, &spans) {
-                            report(ctx, &s, &[diag::IntoDiagnostic::into_diagnostic(e)], a.format);
+                    match world_task(&w, &spans, task, &a.file) {
+                        Ok(t) => task = Some(t),
+                        Err(d) => {
+                            report(ctx, &s, &[d], a.format);
                             return 1;
                         }
                     }
@@ -388,10 +482,9 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
         }
         (0..worlds.len()).map(Start::World).collect()
     };
-    let first_world_task = worlds.first().and_then(|(w, _)| w.task);
-    let task = match pick_task(ctx, a.task.as_deref(), first_world_task, &a.file) {
-        Ok(t) => t,
-        Err(code) => return code,
+    let task = match task.or_else(|| stem_task(&a.file)) {
+        Some(t) => t,
+        None => return no_task(ctx),
     };
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(a.threads.unwrap_or(0))
@@ -399,7 +492,10 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
     {
         Ok(p) => p,
         Err(e) => {
-            print_plain(ctx, &Diagnostic::error("E0508", format!("cannot start worker threads: {e}")));
+            print_plain(
+                ctx,
+                &Diagnostic::error("E0508", format!("cannot start worker threads: {e}")),
+            );
             return 2;
         }
     };
@@ -481,7 +577,11 @@ impl Stats {
     pub fn of(outcomes: &[Outcome], goal: f64) -> Stats {
         let n = outcomes.len().max(1) as f64;
         let mean = outcomes.iter().map(|o| o.reward).sum::<f64>() / n;
-        let var = outcomes.iter().map(|o| (o.reward - mean).powi(2)).sum::<f64>() / n;
+        let var = outcomes
+            .iter()
+            .map(|o| (o.reward - mean).powi(2))
+            .sum::<f64>()
+            / n;
         let success = outcomes.iter().filter(|o| o.reward >= goal - 1e-9).count() as f64 / n;
         Stats {
             mean,

@@ -25,6 +25,21 @@ impl Lower<'_> {
         Span::new(self.file, self.offset + s.start(), self.offset + s.end())
     }
 
+    /// The span of a pair up to the end of its last child: a trailing optional `;` (and the whitespace
+    /// and comments pest skipped before trying it) is not part of the node.
+    fn trimmed_span(&self, p: &Pair<'_, Rule>) -> Span {
+        let mut s = self.span(p);
+        if matches!(
+            p.as_rule(),
+            Rule::while_stmt | Rule::if_stmt | Rule::hole_stmt | Rule::def
+        ) {
+            if let Some(last) = p.clone().into_inner().last() {
+                s.end = self.span(&last).end;
+            }
+        }
+        s
+    }
+
     fn internal(&self, p: &Pair<'_, Rule>, what: &str) -> SyntaxError {
         SyntaxError::Internal {
             span: self.span(p),
@@ -32,7 +47,12 @@ impl Lower<'_> {
         }
     }
 
-    fn next<'i>(&self, parent: &Pair<'i, Rule>, it: &mut Pairs<'i, Rule>, what: &str) -> R<Pair<'i, Rule>> {
+    fn next<'i>(
+        &self,
+        parent: &Pair<'i, Rule>,
+        it: &mut Pairs<'i, Rule>,
+        what: &str,
+    ) -> R<Pair<'i, Rule>> {
         it.next().ok_or_else(|| self.internal(parent, what))
     }
 
@@ -103,6 +123,7 @@ impl Lower<'_> {
                 })
             }
             Rule::def => {
+                let span = self.trimmed_span(&parent);
                 let _kw = self.next(&parent, &mut it, "keyword")?;
                 let name = self.ident(self.next(&parent, &mut it, "name")?)?;
                 let params = self.params(self.next(&parent, &mut it, "parameters")?)?;
@@ -183,7 +204,7 @@ impl Lower<'_> {
             }
         }
         let kp = kind_pair.ok_or_else(|| self.internal(&p, "statement without a body"))?;
-        let span = self.span(&kp);
+        let span = self.trimmed_span(&kp);
         let rule = kp.as_rule();
         let parent = kp.clone();
         let mut it = kp.into_inner();
@@ -225,7 +246,11 @@ impl Lower<'_> {
             Rule::return_stmt => StmtKind::Return,
             Rule::hole_stmt => {
                 let hole = self.next(&parent, &mut it, "hole")?;
-                let name = hole.into_inner().next().map(|n| self.ident(n)).transpose()?;
+                let name = hole
+                    .into_inner()
+                    .next()
+                    .map(|n| self.ident(n))
+                    .transpose()?;
                 StmtKind::Hole(name)
             }
             Rule::call_stmt => StmtKind::Call(self.call(self.next(&parent, &mut it, "call")?)?),

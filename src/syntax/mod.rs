@@ -56,7 +56,8 @@ impl IntoDiagnostic for SyntaxError {
                         expected[expected.len() - 1]
                     ),
                 };
-                let found_txt = found.map_or_else(|| "end of file".to_string(), |f| format!("`{f}`"));
+                let found_txt =
+                    found.map_or_else(|| "end of file".to_string(), |f| format!("`{f}`"));
                 let message = if exp.is_empty() {
                     format!("unexpected {found_txt}")
                 } else {
@@ -84,7 +85,7 @@ impl IntoDiagnostic for SyntaxError {
                 .with_label(span, "this `;` ends no statement")
                 .with_hint("remove it"),
             SyntaxError::ItemInBlock { span, what } => {
-                Diagnostic::error("E0009", format!("{what} cannot stand inside a block"))
+                Diagnostic::error("E0009", format!("a {what} cannot stand inside a block"))
                     .with_label(span, format!("{what} inside a block"))
                     .with_hint(format!("move the {what} to the top level of the file"))
             }
@@ -115,8 +116,10 @@ fn scan_diagnostic(s: ScanError) -> Diagnostic {
                 '¬' | '!' => "write `not`".to_string(),
                 '"' | '\'' => "ReGuS has no strings; arguments are object names".to_string(),
                 c if c.is_ascii_digit() => "numbers are not part of ReGuS".to_string(),
-                _ => "only ASCII names, `(){};,.:` and `@` annotations are allowed outside comments"
-                    .to_string(),
+                _ => {
+                    "only ASCII names, `(){};,.:` and `@` annotations are allowed outside comments"
+                        .to_string()
+                }
             };
             Diagnostic::error("E0006", format!("unexpected character `{ch}`"))
                 .with_label(span, "not part of the language")
@@ -139,11 +142,17 @@ fn scan_diagnostic(s: ScanError) -> Diagnostic {
             close,
             span,
         } => Diagnostic::error("E0007", format!("`{close}` does not close `{open}`"))
-            .with_label(span, format!("expected `{}` here", if open == '{' { '}' } else { ')' }))
+            .with_label(
+                span,
+                format!("expected `{}` here", if open == '{' { '}' } else { ')' }),
+            )
             .with_secondary(open_span, "opened here"),
         ScanError::TooDeep { span } => Diagnostic::error(
             "E0004",
-            format!("nesting is too deep (the limit is {} levels)", scan::MAX_NESTING),
+            format!(
+                "nesting is too deep (the limit is {} levels)",
+                scan::MAX_NESTING
+            ),
         )
         .with_label(span, "the limit is passed here")
         .with_hint("move inner parts into procedures (`def`)"),
@@ -177,7 +186,10 @@ pub fn parse(text: &str, file: FileId) -> (Module, Vec<SyntaxError>) {
         span: Span::new(file, 0, text.len()),
     };
     if !scanned.errors.is_empty() {
-        return (module, scanned.errors.into_iter().map(SyntaxError::Scan).collect());
+        return (
+            module,
+            scanned.errors.into_iter().map(SyntaxError::Scan).collect(),
+        );
     }
     pest::set_error_detail(true);
     let mut errors = Vec::new();
@@ -217,7 +229,40 @@ fn explain_bad(slice: &str, start: usize, in_block: bool, text: &str, file: File
             span: Span::new(file, start, start + 1),
         };
     }
-    let rule = if in_block { Rule::only_stmt } else { Rule::only_item };
+    if in_block && RegusParser::parse(Rule::only_item, trimmed).is_ok() {
+        // It would parse at the top level: an item inside a block.
+        let what = match trimmed
+            .split(|c: char| !c.is_ascii_alphanumeric() && c != '_')
+            .next()
+        {
+            Some("def") => "procedure definition",
+            Some("import") => "import",
+            _ => "declaration",
+        };
+        return SyntaxError::ItemInBlock {
+            span: Span::new(file, start, start + trimmed.len()),
+            what,
+        };
+    }
+    if let Some(hint) = keyword_typo(trimmed) {
+        let word_len = trimmed
+            .find(|c: char| !c.is_ascii_alphanumeric() && c != '_')
+            .unwrap_or(trimmed.len());
+        let after = trimmed[word_len..].trim_start();
+        if after.starts_with('(') || after.starts_with('{') {
+            return SyntaxError::Parse {
+                span: Span::new(file, start, start + word_len),
+                expected: vec!["a statement".to_string()],
+                found: Some(trimmed[..word_len].to_string()),
+                hint: Some(hint),
+            };
+        }
+    }
+    let rule = if in_block {
+        Rule::only_stmt
+    } else {
+        Rule::only_item
+    };
     match RegusParser::parse(rule, trimmed) {
         Err(e) => {
             let mut err = from_pest(e, text, start, file);
@@ -228,19 +273,52 @@ fn explain_bad(slice: &str, start: usize, in_block: bool, text: &str, file: File
             }
             err
         }
-        Ok(_) => {
-            // It parses alone but not where it stands: an item inside a block.
-            let what = match trimmed.split(|c: char| !c.is_ascii_alphanumeric() && c != '_').next() {
-                Some("def") => "a procedure definition",
-                Some("import") => "an import",
-                _ => "a declaration",
-            };
-            SyntaxError::ItemInBlock {
-                span: Span::new(file, start, start + trimmed.len()),
-                what,
-            }
-        }
+        // Parses alone but not where it stands (should not happen): say where it is.
+        Ok(_) => SyntaxError::Parse {
+            span: Span::new(file, start, start + trimmed.len()),
+            expected: Vec::new(),
+            found: trimmed.split_whitespace().next().map(str::to_string),
+            hint: None,
+        },
     }
+}
+
+/// Make a list of expected tokens readable: no name-internal `_`, statement and condition starters
+/// folded into "a statement" and "a condition", rule names only where they add something.
+fn tidy_expected(expected: &mut Vec<String>) {
+    expected.retain(|x| x != "`_`");
+    if expected.iter().any(|x| x == "a condition") {
+        expected.retain(|x| {
+            !["`(`", "`not`", "`true`", "`false`", "a call", "a name"].contains(&x.as_str())
+        });
+    }
+    let starters = ["`if`", "`while`", "`skip`", "`return`"];
+    if expected.iter().any(|x| starters.contains(&x.as_str())) {
+        expected.retain(|x| {
+            !starters.contains(&x.as_str())
+                && !["`??`", "`@`", "a name", "a call", "an annotation"].contains(&x.as_str())
+        });
+        expected.push("a statement".to_string());
+    }
+    if expected.iter().any(|x| x == "`;`") {
+        expected.retain(|x| x != "a statement");
+    }
+    let literal = expected.iter().any(|x| x.starts_with('`'));
+    expected.retain(|x| {
+        x.starts_with('`')
+            || matches!(
+                x.as_str(),
+                "a name" | "a condition" | "a module name" | "a parameter" | "end of file"
+            )
+            || (x == "a statement")
+            || (!literal && x == "a call")
+    });
+    let mut seen = Vec::new();
+    expected.retain(|x| {
+        let new = !seen.contains(x);
+        seen.push(x.clone());
+        new
+    });
 }
 
 const KEYWORDS: [&str; 7] = ["while", "if", "else", "def", "import", "return", "skip"];
@@ -291,12 +369,14 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
 
 fn from_pest(e: pest::error::Error<Rule>, full: &str, offset: usize, file: FileId) -> SyntaxError {
     let (mut pos, positives) = match (&e.location, &e.variant) {
-        (pest::error::InputLocation::Pos(p), pest::error::ErrorVariant::ParsingError { positives, .. }) => {
-            (*p, positives.clone())
-        }
-        (pest::error::InputLocation::Span((s, _)), pest::error::ErrorVariant::ParsingError { positives, .. }) => {
-            (*s, positives.clone())
-        }
+        (
+            pest::error::InputLocation::Pos(p),
+            pest::error::ErrorVariant::ParsingError { positives, .. },
+        ) => (*p, positives.clone()),
+        (
+            pest::error::InputLocation::Span((s, _)),
+            pest::error::ErrorVariant::ParsingError { positives, .. },
+        ) => (*s, positives.clone()),
         (pest::error::InputLocation::Pos(p), _) | (pest::error::InputLocation::Span((p, _)), _) => {
             (*p, Vec::new())
         }
@@ -338,9 +418,7 @@ fn from_pest(e: pest::error::Error<Rule>, full: &str, offset: usize, file: FileI
             }
         }
     }
-    if expected.iter().any(|x| x.starts_with('`')) {
-        expected.retain(|x| x != "a statement");
-    }
+    tidy_expected(&mut expected);
     expected.sort_by_key(|s| (!s.starts_with('`'), s.clone()));
     let abs = offset + pos;
     let rest = full.get(abs..).unwrap_or("").trim_start();
@@ -358,29 +436,45 @@ fn from_pest(e: pest::error::Error<Rule>, full: &str, offset: usize, file: FileI
             Some(tok)
         }
     };
-    // A missing `;` or `)` is best shown right after the token it should follow.
-    let wants_closer = expected.iter().any(|x| x == "`;`" || x == "`)`");
     let tok_start = full.len() - rest.len();
     let mut span = Span::new(
         file,
         tok_start,
         tok_start + found.as_ref().map_or(0, |f| f.len().min(rest.len())),
     );
-    if wants_closer {
-        let before = full.get(..abs).unwrap_or("");
-        let trimmed = before.trim_end();
-        if trimmed.len() < before.len() {
-            span = Span::new(file, trimmed.len(), trimmed.len());
+    let mut found = found;
+    let before = full.get(..tok_start).unwrap_or("").trim_end();
+    // A missing `;` or `)` is best shown right after the token it should follow.
+    if expected.iter().any(|x| x == "`;`" || x == "`)`") {
+        span = Span::new(file, before.len(), before.len());
+    }
+    // `def while()`: the keyword just before is what is wrong.
+    let mut hint = None;
+    let wants_name = expected.iter().any(|x| x == "a name");
+    let prev_word: &str = {
+        let w = before.len()
+            - before
+                .chars()
+                .rev()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .count();
+        &before[w..]
+    };
+    let is_keyword =
+        |w: &str| KEYWORDS.contains(&w) || ["not", "and", "or", "true", "false"].contains(&w);
+    if wants_name {
+        if found.as_deref().is_some_and(is_keyword) {
+            hint = found
+                .as_deref()
+                .map(|f| format!("`{f}` is a keyword and cannot be used as a name"));
+        } else if is_keyword(prev_word) && !prev_word.is_empty() {
+            hint = Some(format!(
+                "`{prev_word}` is a keyword and cannot be used as a name"
+            ));
+            span = Span::new(file, before.len() - prev_word.len(), before.len());
+            found = Some(prev_word.to_string());
         }
     }
-    let hint = found.as_deref().and_then(|f| {
-        if KEYWORDS.contains(&f) || ["not", "and", "or", "true", "false"].contains(&f) {
-            if expected.iter().any(|x| x == "a name") {
-                return Some(format!("`{f}` is a keyword and cannot be used as a name"));
-            }
-        }
-        None
-    });
     SyntaxError::Parse {
         span,
         expected,

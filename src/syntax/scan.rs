@@ -18,13 +18,34 @@ const MAX_CHAR_ERRORS: usize = 20;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum ScanError {
-    TooLarge { len: usize, span: Span },
-    UnterminatedComment { span: Span },
-    UnexpectedChar { ch: char, span: Span },
-    Unclosed { open: char, span: Span },
-    Unmatched { close: char, span: Span },
-    Mismatched { open: char, open_span: Span, close: char, span: Span },
-    TooDeep { span: Span },
+    TooLarge {
+        len: usize,
+        span: Span,
+    },
+    UnterminatedComment {
+        span: Span,
+    },
+    UnexpectedChar {
+        ch: char,
+        span: Span,
+    },
+    Unclosed {
+        open: char,
+        span: Span,
+    },
+    Unmatched {
+        close: char,
+        span: Span,
+    },
+    Mismatched {
+        open: char,
+        open_span: Span,
+        close: char,
+        span: Span,
+    },
+    TooDeep {
+        span: Span,
+    },
 }
 
 pub struct Scan {
@@ -63,15 +84,20 @@ pub fn scan(text: &str, file: FileId) -> Scan {
     let mut after_semi: Option<usize> = None;
     // An `else` counts one level unless an `if` follows it (`else if` chains do not nest).
     let mut else_waiting = false;
-    let depth_check =
-        |stack: &Vec<(u8, usize, usize)>, outer: usize, pending: usize| stack.len() + outer + pending > MAX_NESTING;
+    let depth_check = |stack: &Vec<(u8, usize, usize)>, outer: usize, pending: usize| {
+        stack.len() + outer + pending > MAX_NESTING
+    };
     while i < bytes.len() {
         let b = bytes[i];
-        let significant = !matches!(b, b' ' | b'\t' | b'\r' | b'\n')
-            && !(b == b'/' && matches!(bytes.get(i + 1), Some(b'/') | Some(b'*')));
+        let mut else_if = false;
+        let comment = b == b'/' && matches!(bytes.get(i + 1), Some(b'/') | Some(b'*'));
+        let significant = !(matches!(b, b' ' | b'\t' | b'\r' | b'\n') || comment);
         if significant {
             let word_end = if is_ident_start(b) {
-                bytes[i..].iter().position(|c| !is_ident_char(*c)).map_or(bytes.len(), |n| i + n)
+                bytes[i..]
+                    .iter()
+                    .position(|c| !is_ident_char(*c))
+                    .map_or(bytes.len(), |n| i + n)
             } else {
                 i
             };
@@ -85,6 +111,7 @@ pub fn scan(text: &str, file: FileId) -> Scan {
                 if else_waiting && word != "if" {
                     pending += 1;
                 }
+                else_if = else_waiting && word == "if";
             }
             else_waiting = false;
         }
@@ -173,7 +200,7 @@ pub fn scan(text: &str, file: FileId) -> Scan {
                 let word = &text[start..i];
                 if word == "else" {
                     else_waiting = true;
-                } else if matches!(word, "if" | "while" | "not") {
+                } else if matches!(word, "if" | "while" | "not") && !else_if {
                     pending += 1;
                     if !too_deep && depth_check(&stack, outer, pending) {
                         too_deep = true;

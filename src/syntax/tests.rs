@@ -19,7 +19,11 @@ fn fig5b_parses() {
 }; pickUp(marker);",
     );
     assert_eq!(m.items.len(), 2);
-    let Item::Stmt(Stmt { kind: StmtKind::While { body, .. }, .. }) = &m.items[0] else {
+    let Item::Stmt(Stmt {
+        kind: StmtKind::While { body, .. },
+        ..
+    }) = &m.items[0]
+    else {
         panic!("not a while: {:?}", m.items[0]);
     };
     assert_eq!(body.stmts.len(), 2);
@@ -28,7 +32,11 @@ fn fig5b_parses() {
 #[test]
 fn else_if_chain_is_flat() {
     let m = parse_ok("if (a()) x(); else if (b()) { y(); } else if (c()) z(); else w();");
-    let Item::Stmt(Stmt { kind: StmtKind::If { arms, otherwise }, .. }) = &m.items[0] else {
+    let Item::Stmt(Stmt {
+        kind: StmtKind::If { arms, otherwise },
+        ..
+    }) = &m.items[0]
+    else {
         panic!()
     };
     assert_eq!(arms.len(), 3);
@@ -38,10 +46,20 @@ fn else_if_chain_is_flat() {
 #[test]
 fn precedence() {
     let m = parse_ok("if (not a() and b() or c()) skip;");
-    let Item::Stmt(Stmt { kind: StmtKind::If { arms, .. }, .. }) = &m.items[0] else { panic!() };
-    let CondKind::Or(ors) = &arms[0].0.kind else { panic!("{:?}", arms[0].0) };
+    let Item::Stmt(Stmt {
+        kind: StmtKind::If { arms, .. },
+        ..
+    }) = &m.items[0]
+    else {
+        panic!()
+    };
+    let CondKind::Or(ors) = &arms[0].0.kind else {
+        panic!("{:?}", arms[0].0)
+    };
     assert_eq!(ors.len(), 2);
-    let CondKind::And(ands) = &ors[0].kind else { panic!() };
+    let CondKind::And(ands) = &ors[0].kind else {
+        panic!()
+    };
     assert!(matches!(ands[0].kind, CondKind::Not(_)));
 }
 
@@ -57,11 +75,20 @@ fn deep_nesting_is_bounded() {
     let n = 100_000;
     let src = "while (a()) {".repeat(n) + &"}".repeat(n);
     let (_, errs) = parse(&src, FileId(0));
-    assert!(matches!(errs[0], SyntaxError::Scan(ScanError::TooDeep { .. })));
+    assert!(matches!(
+        errs[0],
+        SyntaxError::Scan(ScanError::TooDeep { .. })
+    ));
     let src = "if (a()) ".repeat(n) + "skip;";
     let (_, errs) = parse(&src, FileId(0));
-    assert!(matches!(errs[0], SyntaxError::Scan(ScanError::TooDeep { .. })));
+    assert!(matches!(
+        errs[0],
+        SyntaxError::Scan(ScanError::TooDeep { .. })
+    ));
     let src = format!("if ({}a()) skip;", "not ".repeat(n));
     let (_, errs) = parse(&src, FileId(0));
-    assert!(matches!(errs[0], SyntaxError::Scan(ScanError::TooDeep { .. })));
+    assert!(matches!(
+        errs[0],
+        SyntaxError::Scan(ScanError::TooDeep { .. })
+    ));
 }

@@ -30,7 +30,10 @@ fn reproduces_every_row_of_the_artifact_sample() {
         let id = s.add_path(&dir.join(program)).expect("program");
         let compiled = s.compile(id);
         let p = compiled.program.unwrap_or_else(|| {
-            panic!("{program}: {}", crate::support::render(&s, &compiled.diagnostics))
+            panic!(
+                "{program}: {}",
+                crate::support::render(&s, &compiled.diagnostics)
+            )
         });
         let mut k = Karel::new(task);
         k.reset_state(&w);
@@ -48,5 +51,10 @@ fn reproduces_every_row_of_the_artifact_sample() {
         rows += 1;
     }
     assert!(rows >= 100, "only {rows} rows");
-    assert!(failures.is_empty(), "{} of {rows} rows differ:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {rows} rows differ:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }

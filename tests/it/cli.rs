@@ -53,7 +53,10 @@ fn check_good_and_bad() {
     let o = regusc(&["check", "--env", "karel", &bad]);
     assert_eq!(code(&o), 1);
     let err = stderr(&o);
-    assert!(err.contains("error[E0101]") && err.contains("error[E0203]"), "{err}");
+    assert!(
+        err.contains("error[E0101]") && err.contains("error[E0203]"),
+        "{err}"
+    );
     assert!(err.contains("did you mean `turnLeft`?"), "{err}");
     let o = regusc(&["check", "--env", "karel", "--format", "json", &bad]);
     assert_eq!(code(&o), 1);
@@ -69,8 +72,12 @@ fn check_good_and_bad() {
 fn colour_is_a_choice() {
     let d = scratch("color");
     let bad = write(&d, "bad.regus", "jump();\n");
-    let always = stderr(&regusc(&["check", "--env", "karel", "--color", "always", &bad]));
-    let never = stderr(&regusc(&["check", "--env", "karel", "--color", "never", &bad]));
+    let always = stderr(&regusc(&[
+        "check", "--env", "karel", "--color", "always", &bad,
+    ]));
+    let never = stderr(&regusc(&[
+        "check", "--env", "karel", "--color", "never", &bad,
+    ]));
     assert!(always.contains("\u{1b}["), "{always:?}");
     assert!(!never.contains('\u{1b}'), "{never:?}");
 }
@@ -98,7 +105,12 @@ fn fmt_check_names_files_and_changes_nothing() {
         .stdout(Stdio::piped())
         .spawn()
         .expect("spawn");
-    child.stdin.take().expect("stdin").write_all(b"skip ;").expect("write");
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(b"skip ;")
+        .expect("write");
     let out = child.wait_with_output().expect("wait");
     assert_eq!(String::from_utf8_lossy(&out.stdout), "skip;\n");
     // A file that does not parse is a diagnostic, and is left alone.
@@ -110,7 +122,9 @@ fn fmt_check_names_files_and_changes_nothing() {
 
 #[test]
 fn run_reports_reward_steps_and_why_it_stopped() {
-    let o = regusc(&["run", FIG5B, "--env", "karel", "--seed", "3", "--format", "json"]);
+    let o = regusc(&[
+        "run", FIG5B, "--env", "karel", "--seed", "3", "--format", "json",
+    ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let v = json(&o);
     assert_eq!(v["reward"], 1.0);
@@ -118,14 +132,27 @@ fn run_reports_reward_steps_and_why_it_stopped() {
     assert_eq!(v["task"], "cleanHouse");
     assert!(v["steps"].as_u64().expect("steps") > 10);
     let human = stdout(&regusc(&["run", FIG5B, "--env", "karel", "--seed", "3"]));
-    assert!(human.contains("reward 1  steps") && human.contains("terminated by goal"), "{human}");
+    assert!(
+        human.contains("reward 1  steps") && human.contains("terminated by goal"),
+        "{human}"
+    );
 }
 
 #[test]
 fn run_trace_and_render() {
     let d = scratch("trace");
     let p = write(&d, "walk.regus", "move();\nturnLeft();\nput(marker);\n");
-    let o = regusc(&["run", &p, "--env", "karel", "--task", "fourCorners", "--trace", "--format", "json"]);
+    let o = regusc(&[
+        "run",
+        &p,
+        "--env",
+        "karel",
+        "--task",
+        "fourCorners",
+        "--trace",
+        "--format",
+        "json",
+    ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let v = json(&o);
     let trace = v["trace"].as_array().expect("trace");
@@ -133,16 +160,36 @@ fn run_trace_and_render() {
     assert_eq!(trace[0]["skill"], "move");
     assert_eq!(trace[2]["line"], 3);
     assert_eq!(v["reward"], 0.0);
-    let o = regusc(&["run", &p, "--env", "karel", "--task", "fourCorners", "--render"]);
+    let o = regusc(&[
+        "run",
+        &p,
+        "--env",
+        "karel",
+        "--task",
+        "fourCorners",
+        "--render",
+    ]);
     let out = stdout(&o);
     assert!(out.contains("after step 3 (put)"), "{out}");
     let svg = d.join("out.svg");
     let o = regusc(&[
-        "run", &p, "--env", "karel", "--task", "fourCorners", "--svg", &svg.display().to_string(), "--animate",
+        "run",
+        &p,
+        "--env",
+        "karel",
+        "--task",
+        "fourCorners",
+        "--svg",
+        &svg.display().to_string(),
+        "--animate",
     ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let text = std::fs::read_to_string(&svg).expect("svg written");
-    assert!(text.contains("<svg") && text.contains("animate"), "{}", &text[..text.len().min(200)]);
+    assert!(
+        text.contains("<svg") && text.contains("animate"),
+        "{}",
+        &text[..text.len().min(200)]
+    );
 }
 
 #[test]
@@ -153,9 +200,28 @@ fn annotations_are_checked_on_request() {
         "annot.regus",
         "@pre(frontIsClear())\nmove();\n@post(not frontIsClear())\nmove();\n",
     );
-    let o = regusc(&["run", &p, "--env", "karel", "--task", "fourCorners", "--format", "json"]);
+    let o = regusc(&[
+        "run",
+        &p,
+        "--env",
+        "karel",
+        "--task",
+        "fourCorners",
+        "--format",
+        "json",
+    ]);
     assert_eq!(code(&o), 0);
-    let o = regusc(&["run", &p, "--env", "karel", "--task", "fourCorners", "--check-annotations", "--format", "json"]);
+    let o = regusc(&[
+        "run",
+        &p,
+        "--env",
+        "karel",
+        "--task",
+        "fourCorners",
+        "--check-annotations",
+        "--format",
+        "json",
+    ]);
     assert_eq!(code(&o), 1);
     let v = json(&o);
     assert_eq!(v["terminated_by"], "annotation");
@@ -168,7 +234,15 @@ fn annotations_are_checked_on_request() {
 fn eval_is_the_same_whatever_the_thread_count() {
     let args = |t: &str| {
         regusc(&[
-            "eval", "programs/karel/maze.regus", "--env", "karel", "--seeds", "0..200", "--threads", t, "--format",
+            "eval",
+            "programs/karel/maze.regus",
+            "--env",
+            "karel",
+            "--seeds",
+            "0..200",
+            "--threads",
+            t,
+            "--format",
             "json",
         ])
     };
@@ -187,23 +261,37 @@ fn eval_is_the_same_whatever_the_thread_count() {
 fn eval_on_world_files() {
     let dir = crate::support::root().join("../shared/data/karel-artifact-sample/maze");
     let o = regusc(&[
-        "eval", "programs/karel/maze.regus", "--env", "karel", "--worlds", &dir.display().to_string(), "--format",
+        "eval",
+        "programs/karel/maze.regus",
+        "--env",
+        "karel",
+        "--worlds",
+        &dir.display().to_string(),
+        "--format",
         "json",
     ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let v = json(&o);
     assert!(v["episodes"].as_u64().expect("n") >= 1);
-    assert!(v["results"][0]["world"].as_str().expect("world").ends_with(".world"));
+    assert!(v["results"][0]["world"]
+        .as_str()
+        .expect("world")
+        .ends_with(".world"));
 }
 
 #[test]
 fn bad_world_files_are_diagnostics() {
     let d = scratch("world");
     let w = write(&d, "bad.world", "hero 1 1 east\ngrid\n#####\n#..#\n#####\n");
-    let o = regusc(&["run", FIG5B, "--env", "karel", "--task", "maze", "--world", &w]);
+    let o = regusc(&[
+        "run", FIG5B, "--env", "karel", "--task", "maze", "--world", &w,
+    ]);
     assert_eq!(code(&o), 1);
     let err = stderr(&o);
-    assert!(err.contains("error[E04") && err.contains("bad.world:4:"), "{err}");
+    assert!(
+        err.contains("error[E04") && err.contains("bad.world:4:"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -211,8 +299,20 @@ fn usage_errors_exit_2() {
     assert_eq!(code(&regusc(&["frobnicate"])), 2);
     assert_eq!(code(&regusc(&["run", FIG5B, "--env", "karl"])), 2);
     let o = regusc(&["run", FIG5B, "--env", "karl"]);
-    assert!(stderr(&o).contains("did you mean `karel`?"), "{}", stderr(&o));
-    assert_eq!(code(&regusc(&["eval", FIG5B, "--env", "karel", "--seeds", "10..x"])), 2);
-    assert_eq!(code(&regusc(&["run", FIG5B, "--env", "karel", "--task", "mase"])), 2);
+    assert!(
+        stderr(&o).contains("did you mean `karel`?"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        code(&regusc(&[
+            "eval", FIG5B, "--env", "karel", "--seeds", "10..x"
+        ])),
+        2
+    );
+    assert_eq!(
+        code(&regusc(&["run", FIG5B, "--env", "karel", "--task", "mase"])),
+        2
+    );
     assert_eq!(code(&regusc(&["check", "no/such/file.regus"])), 1);
 }

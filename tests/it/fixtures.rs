@@ -16,7 +16,11 @@ fn diagnostics() {
         let mut expected = header(&src, "expect");
         expected.sort();
         expected.dedup();
-        let mut got: Vec<String> = compiled.diagnostics.iter().map(|d| d.code.to_string()).collect();
+        let mut got: Vec<String> = compiled
+            .diagnostics
+            .iter()
+            .map(|d| d.code.to_string())
+            .collect();
         got.sort();
         got.dedup();
         assert_eq!(got, expected, "codes of {}", path.display());
@@ -78,5 +82,68 @@ fn formatting() {
         let twice = regusc::fmt::format_source(&once).expect("output parses");
         assert_eq!(once, twice, "not idempotent: {}", path.display());
         insta::assert_snapshot!(once);
+    });
+}
+
+/// `run/` fixtures: the header names the task and seed (`// task:`, `// seed:`, `// args:`); the
+/// snapshot holds the source, the outcome and the first steps of the trace.
+#[test]
+fn runs() {
+    use regusc::domain::Domain;
+    insta::glob!("../fixtures", "run/*.regus", |path| {
+        let src = source_of(path);
+        let args = header(&src, "args");
+        let annotations = args.iter().any(|a| a == "check-annotations");
+        let (s, compiled) = compile_fixture(path, false, annotations);
+        let program = compiled.program.unwrap_or_else(|| {
+            panic!("{}:\n{}", path.display(), render(&s, &compiled.diagnostics))
+        });
+        let task = header(&src, "task")
+            .into_iter()
+            .next()
+            .expect("// task: header");
+        let task = regusc::karel::Task::from_name(&task).expect("task");
+        let seed: u64 = header(&src, "seed")
+            .first()
+            .map_or(0, |v| v.parse().expect("seed"));
+        let mut k = regusc::karel::Karel::new(task);
+        k.reset_seed(seed);
+        let mut trace = regusc::eval::Trace::default();
+        let o = regusc::eval::run_observed(
+            &program,
+            &mut k,
+            regusc::eval::Limits::default(),
+            &mut trace,
+        );
+        assert!(
+            (o.reward - k.score()).abs() < 1e-9,
+            "rewards add up to the score"
+        );
+        assert_eq!(o.skills as usize, trace.steps.len());
+        let mut out = format!(
+            "reward {:.6}\nsteps {}\nterminated_by {}\nskills {}\n",
+            o.reward, o.steps, o.terminated_by, o.skills
+        );
+        if let Some(v) = o.violation {
+            let (line, col) = s
+                .map
+                .get(v.annotation.file)
+                .line_col(v.annotation.start as usize);
+            out.push_str(&format!(
+                "violated {} at {line}:{col}: {}\n",
+                if v.is_pre { "@pre" } else { "@post" },
+                s.map.snippet(v.annotation)
+            ));
+        }
+        out.push_str("trace (first 12 steps):\n");
+        for t in trace.steps.iter().take(12) {
+            let (line, col) = s.map.get(t.span.file).line_col(t.span.start as usize);
+            out.push_str(&format!(
+                "  {line}:{col} {} {:+.6}\n",
+                program.skill_name(t.skill),
+                t.reward
+            ));
+        }
+        insta::assert_snapshot!(format!("----- SOURCE\n{src}----- OUTCOME\n{out}"));
     });
 }

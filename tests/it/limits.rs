@@ -23,7 +23,11 @@ fn deep_nesting_of_every_kind() {
         "while (frontIsClear()) {".repeat(n) + &"}".repeat(n),
         "if (frontIsClear()) ".repeat(n) + "move();",
         format!("if ({}frontIsClear()) move();", "not ".repeat(n)),
-        format!("if ({}frontIsClear(){}) move();", "(".repeat(n), ")".repeat(n)),
+        format!(
+            "if ({}frontIsClear(){}) move();",
+            "(".repeat(n),
+            ")".repeat(n)
+        ),
         "while (frontIsClear()) ".repeat(n) + "move();",
         "if (frontIsClear()) move(); else while (frontIsClear()) ".repeat(n / 5) + "move();",
     ];
@@ -109,9 +113,39 @@ fn invalid_utf8_is_a_diagnostic() {
 #[test]
 fn random_input_never_panics() {
     let tokens = [
-        "while", "if", "else", "(", ")", "{", "}", ";", "not", "and", "or", "move", "present", "marker",
-        "frontIsClear", "@pre", "@post", "??", "def", "import", "karel", ",", ":", "return", "skip", "//",
-        "/*", "*/", "\n", " ", "é", "∧", "1",
+        "while",
+        "if",
+        "else",
+        "(",
+        ")",
+        "{",
+        "}",
+        ";",
+        "not",
+        "and",
+        "or",
+        "move",
+        "present",
+        "marker",
+        "frontIsClear",
+        "@pre",
+        "@post",
+        "??",
+        "def",
+        "import",
+        "karel",
+        ",",
+        ":",
+        "return",
+        "skip",
+        "//",
+        "/*",
+        "*/",
+        "\n",
+        " ",
+        "é",
+        "∧",
+        "1",
     ];
     let mut state: u64 = 0x9e3779b97f4a7c15;
     let mut next = || {
@@ -128,7 +162,11 @@ fn random_input_never_panics() {
             .join(" ");
         let _ = compile(&src);
         if let Some(once) = regusc::fmt::format_source(&src) {
-            assert_eq!(regusc::fmt::format_source(&once).as_deref(), Some(once.as_str()), "{src:?}");
+            assert_eq!(
+                regusc::fmt::format_source(&once).as_deref(),
+                Some(once.as_str()),
+                "{src:?}"
+            );
         }
     }
 }

@@ -23,16 +23,31 @@ pub fn header(src: &str, key: &str) -> Vec<String> {
 pub fn compile_fixture(path: &Path, sketch: bool, annotations: bool) -> (Session, Compiled) {
     let bytes = std::fs::read(path).expect("fixture readable");
     let text = String::from_utf8_lossy(&bytes).into_owned();
-    let env = header(&text, "env").into_iter().next().unwrap_or_else(|| "karel".into());
-    let mut s = if env == "none" { Session::new() } else { Session::with_env(&env) };
+    let env = header(&text, "env")
+        .into_iter()
+        .next()
+        .unwrap_or_else(|| "karel".into());
+    let mut s = if env == "none" {
+        Session::new()
+    } else {
+        Session::with_env(&env)
+    };
     s.options.sketch = sketch;
     s.options.keep_annotations = annotations;
-    let rel = path.strip_prefix(root()).unwrap_or(path).display().to_string();
+    let rel = path
+        .strip_prefix(root())
+        .unwrap_or(path)
+        .display()
+        .to_string();
     let mut pre = Vec::new();
     let id = regusc::resolve::add_file_bytes(&mut s.map, rel, bytes, &mut pre);
     assert!(pre.iter().all(|d| d.code == "E0003"));
     // Imports are searched beside the fixture, as the CLI does for a file.
-    s.loader.lib_dirs.push(path.parent().expect("parent").to_path_buf());
+    // (Relative to the crate, where cargo runs the tests, so that snapshots name no machine path.)
+    let dir = path.parent().expect("parent");
+    s.loader
+        .lib_dirs
+        .push(dir.strip_prefix(root()).unwrap_or(dir).to_path_buf());
     let compiled = if pre.is_empty() {
         s.compile(id)
     } else {
