@@ -61,9 +61,9 @@ pub fn check(ctx: &Ctx, a: CheckArgs) -> u8 {
     }
     match a.format {
         Format::Human => {
-            eprint!("{human}");
+            err!("{human}");
             if errors == 0 {
-                eprintln!(
+                errln!(
                     "checked {} file{}: no errors{}",
                     a.files.len(),
                     if a.files.len() == 1 { "" } else { "s" },
@@ -74,7 +74,7 @@ pub fn check(ctx: &Ctx, a: CheckArgs) -> u8 {
                     }
                 );
             } else {
-                eprintln!("{errors} error(s), {warnings} warning(s)");
+                errln!("{errors} error(s), {warnings} warning(s)");
             }
         }
         Format::Json => {
@@ -84,7 +84,7 @@ pub fn check(ctx: &Ctx, a: CheckArgs) -> u8 {
                 "warnings": warnings,
                 "diagnostics": all,
             });
-            println!("{v}");
+            outln!("{v}");
         }
     }
     u8::from(errors > 0)
@@ -132,7 +132,7 @@ pub fn fmt(ctx: &Ctx, a: FmtArgs) -> u8 {
                 let src = s.map.text(id);
                 let out = crate::fmt::format_module(&m, src);
                 if stdin {
-                    print!("{out}");
+                    out!("{out}");
                 } else if out != src {
                     if a.check {
                         unformatted.push(name);
@@ -147,11 +147,11 @@ pub fn fmt(ctx: &Ctx, a: FmtArgs) -> u8 {
                 continue;
             }
         }
-        eprint!("{}", s.render(&diags, ctx.color));
+        err!("{}", s.render(&diags, ctx.color));
         failed = true;
     }
     for f in &unformatted {
-        println!("would reformat {f}");
+        outln!("would reformat {f}");
     }
     u8::from(failed || !unformatted.is_empty())
 }

@@ -4,6 +4,32 @@
 //!
 //! Exit codes: 0 success, 1 diagnostics (the program or an input is wrong), 2 usage errors.
 
+/// Output that never panics: a closed pipe (`regusc eval ... | head`) is not an error of ours.
+macro_rules! out {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout().lock(), $($t)*);
+    }};
+}
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($t)*);
+    }};
+}
+macro_rules! err {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stderr().lock(), $($t)*);
+    }};
+}
+macro_rules! errln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($t)*);
+    }};
+}
+
 mod check;
 mod run;
 
@@ -99,7 +125,7 @@ pub fn main() -> ExitCode {
 /// Print a diagnostic that belongs to no source (bad flag values, unreadable files).
 pub(crate) fn print_plain(ctx: &Ctx, d: &Diagnostic) {
     let map = crate::span::SourceMap::new();
-    eprint!(
+    err!(
         "{}",
         crate::diag::render(&map, std::slice::from_ref(d), ctx.color)
     );

@@ -105,10 +105,10 @@ fn compile(
 }
 
 fn report(ctx: &Ctx, s: &Session, diags: &[Diagnostic], format: Format) {
-    eprint!("{}", s.render(diags, ctx.color));
+    err!("{}", s.render(diags, ctx.color));
     if format == Format::Json && diags.iter().any(Diagnostic::is_error) {
         let list: Vec<_> = diags.iter().map(|d| diag::to_json(&s.map, d)).collect();
-        println!("{}", json!({ "diagnostics": list }));
+        outln!("{}", json!({ "diagnostics": list }));
     }
 }
 
@@ -318,13 +318,13 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
             if let Some(d) = &violation {
                 v["violation"] = serde_json::to_value(diag::to_json(&s.map, d)).unwrap_or_default();
             }
-            println!("{v}");
+            outln!("{v}");
         }
         Format::Human => {
             let frames = karel.frames();
             if a.render {
                 if let Some(f) = frames.first() {
-                    println!("initial state:\n{}", render::ascii(f));
+                    outln!("initial state:\n{}", render::ascii(f));
                 }
             }
             let mut total = karel_initial(&outcome, &trace);
@@ -332,7 +332,7 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
                 total += t.reward;
                 if a.trace {
                     let (line, col) = s.map.get(t.span.file).line_col(t.span.start as usize);
-                    println!(
+                    outln!(
                         "{:>6}  {:<12} reward {:+.6}  total {:.6}  at {}:{}:{}",
                         i + 1,
                         program.skill_name(t.skill),
@@ -345,7 +345,7 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
                 }
                 if a.render {
                     if let Some(f) = frames.get(i + 1) {
-                        println!(
+                        outln!(
                             "after step {} ({}):\n{}",
                             i + 1,
                             program.skill_name(t.skill),
@@ -358,7 +358,7 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
                 Some((_, id, _)) => format!("world {}", s.map.name(*id)),
                 None => format!("seed {}", a.seed.unwrap_or(0)),
             };
-            println!(
+            outln!(
                 "reward {}  steps {}  terminated by {}  (task {}, {})",
                 fmt_reward(outcome.reward),
                 outcome.steps,
@@ -369,7 +369,7 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
         }
     }
     if let Some(d) = violation {
-        eprint!("{}", s.render(&[d], ctx.color));
+        err!("{}", s.render(&[d], ctx.color));
         return 1;
     }
     0
@@ -529,7 +529,7 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
                     v
                 })
                 .collect();
-            println!(
+            outln!(
                 "{}",
                 json!({
                     "task": task.name(),
@@ -542,7 +542,7 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
             );
         }
         Format::Human => {
-            println!(
+            outln!(
                 "task {}  episodes {}  mean reward {:.4}  std {:.4}  success {:.1}%",
                 task.name(),
                 outcomes.len(),
@@ -558,7 +558,7 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
                 }
             }
             let parts: Vec<String> = counts.iter().map(|(t, n)| format!("{t} {n}")).collect();
-            println!("terminated by: {}", parts.join(", "));
+            outln!("terminated by: {}", parts.join(", "));
         }
     }
     0

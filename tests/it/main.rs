@@ -7,5 +7,6 @@
 mod artifact;
 mod cli;
 mod fixtures;
+mod library;
 mod limits;
 mod support;
