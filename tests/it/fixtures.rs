@@ -147,3 +147,28 @@ fn runs() {
         insta::assert_snapshot!(format!("----- SOURCE\n{src}----- OUTCOME\n{out}"));
     });
 }
+
+/// `docs/errors.md` has exactly one entry per code that the sources can emit.
+#[test]
+fn every_code_is_documented() {
+    let mut in_src = std::collections::BTreeSet::new();
+    for f in walk(&crate::support::root().join("src")) {
+        let text = std::fs::read_to_string(&f).expect("source");
+        let bytes = text.as_bytes();
+        for (i, _) in text.match_indices("\"E") {
+            let code = &text[i + 1..(i + 6).min(text.len())];
+            if code.len() == 5 && code[1..].bytes().all(|b| b.is_ascii_digit()) && bytes.get(i + 6) == Some(&b'"') {
+                in_src.insert(code.to_string());
+            }
+        }
+    }
+    let docs = std::fs::read_to_string(crate::support::root().join("docs/errors.md")).expect("docs/errors.md");
+    let mut documented = std::collections::BTreeSet::new();
+    for line in docs.lines() {
+        if let Some(rest) = line.strip_prefix("### ") {
+            let code = &rest[..5.min(rest.len())];
+            assert!(documented.insert(code.to_string()), "{code} documented twice");
+        }
+    }
+    assert_eq!(in_src, documented);
+}
