@@ -13,7 +13,9 @@ use std::time::{Duration, Instant};
 
 fn compile(path: &str) -> regusc::ir::Program {
     let mut s = Session::with_env("karel");
-    let id = s.add_path(std::path::Path::new(path)).expect("program file");
+    let id = s
+        .add_path(std::path::Path::new(path))
+        .expect("program file");
     let c = s.compile(id);
     c.program.expect("library program compiles")
 }
@@ -72,9 +74,21 @@ fn main() {
 
     println!("Karel throughput (release build, one core unless noted)\n");
     println!("{:<52} {:>14}", "measure", "figure");
-    println!("{:<52} {:>12.1} M", "harvester sweep, domain driven directly (skills/s)", direct / 1e6);
-    println!("{:<52} {:>12.1} M", "harvester.regus through the interpreter (skills/s)", interp / 1e6);
-    println!("{:<52} {:>13.2}x", "  interpreter / direct", interp / direct);
+    println!(
+        "{:<52} {:>12.1} M",
+        "harvester sweep, domain driven directly (skills/s)",
+        direct / 1e6
+    );
+    println!(
+        "{:<52} {:>12.1} M",
+        "harvester.regus through the interpreter (skills/s)",
+        interp / 1e6
+    );
+    println!(
+        "{:<52} {:>13.2}x",
+        "  interpreter / direct",
+        interp / direct
+    );
 
     println!("\nwhole episodes per task, library programs, seeds cycling 0..1000 (one core)\n");
     println!(

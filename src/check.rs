@@ -106,6 +106,8 @@ pub enum CheckError {
     TooManyParams { span: Span },
     #[error("unknown domain")]
     UnknownDomain { name: String, span: Span },
+    #[error("unreachable statement")]
+    Unreachable { span: Span, ret: Span },
 }
 
 fn quote_list(items: &[String]) -> String {
@@ -218,6 +220,10 @@ impl IntoDiagnostic for CheckError {
             TooManyParams { span } => Diagnostic::error("E0211", format!("more than {MAX_ARGS} parameters or arguments"))
                 .with_label(span, "too many")
                 .with_hint("split the procedure"),
+            Unreachable { span, ret } => Diagnostic::warning("W0101", "unreachable statement")
+                .with_label(span, "this never runs")
+                .with_secondary(ret, "because this `return` comes first")
+                .with_hint("remove it, or move the `return`"),
             UnknownDomain { name, span } => Diagnostic::error("E0117", format!("unknown domain `{name}`"))
                 .with_label(span, "this build of regusc has no such domain")
                 .with_hint(format!(
@@ -389,6 +395,16 @@ pub fn check(
     c.params.clear();
     let mut body = Vec::new();
     if let Some(main) = modules.first() {
+        let top: Vec<ast::Stmt> = main
+            .ast
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Stmt(s) => Some(s.clone()),
+                _ => None,
+            })
+            .collect();
+        c.check_reachable(&top);
         for item in &main.ast.items {
             if let Item::Stmt(s) = item {
                 if let Some(n) = c.stmt(s) {
@@ -593,6 +609,11 @@ impl Checker<'_> {
         );
     }
 
+    /// The domain's replacement for a name from another system, if it has one.
+    fn alias(&self, name: &str) -> Option<String> {
+        self.domain.and_then(|d| d.alias(name)).map(str::to_string)
+    }
+
     fn no_domain(&mut self, span: Span) {
         if self.domain.is_none()
             && !self
@@ -605,7 +626,23 @@ impl Checker<'_> {
     }
 
     fn block(&mut self, b: &ast::Block) -> Vec<Node> {
+        self.check_reachable(&b.stmts);
         b.stmts.iter().filter_map(|s| self.stmt(s)).collect()
+    }
+
+    /// Warn (once per block) about a statement after a `return` of the same block.
+    fn check_reachable(&mut self, stmts: &[ast::Stmt]) {
+        if let Some(i) = stmts
+            .iter()
+            .position(|s| matches!(s.kind, StmtKind::Return))
+        {
+            if let Some(next) = stmts.get(i + 1) {
+                self.errors.push(CheckError::Unreachable {
+                    span: next.span,
+                    ret: stmts[i].span,
+                });
+            }
+        }
     }
 
     fn stmt(&mut self, s: &ast::Stmt) -> Option<Node> {
@@ -733,7 +770,9 @@ impl Checker<'_> {
                     .keys()
                     .chain(self.scope.procs.keys())
                     .map(String::as_str);
-                let suggestion = did_you_mean(name, candidates).map(str::to_string);
+                let suggestion = self
+                    .alias(name)
+                    .or_else(|| did_you_mean(name, candidates).map(str::to_string));
                 self.errors.push(CheckError::UnknownCallable {
                     name: name.to_string(),
                     span: call.name.span,
@@ -860,9 +899,10 @@ impl Checker<'_> {
                     None => {
                         self.no_domain(call.span);
                         self.domain?;
-                        let suggestion =
+                        let suggestion = self.alias(name).or_else(|| {
                             did_you_mean(name, self.scope.preds.keys().map(String::as_str))
-                                .map(str::to_string);
+                                .map(str::to_string)
+                        });
                         self.errors.push(CheckError::UnknownCallable {
                             name: name.to_string(),
                             span: call.name.span,

@@ -30,6 +30,9 @@ pub struct DomainInfo {
     pub objects: &'static [&'static str],
     /// The task names `--task` accepts.
     pub tasks: &'static [&'static str],
+    /// Names other systems use (LEAPS, the artifact's Python DSL), and what to write instead; offered as
+    /// hints when a program uses one of them.
+    pub aliases: &'static [(&'static str, &'static str)],
 }
 
 impl DomainInfo {
@@ -42,6 +45,14 @@ impl DomainInfo {
     pub fn object_id(&self, name: &str) -> Option<Id> {
         position(self.objects, name)
     }
+    /// What to write instead of a name from another system (`pickMarker` → `pickUp(marker)`).
+    pub fn alias(&self, name: &str) -> Option<&'static str> {
+        self.aliases
+            .iter()
+            .find(|(a, _)| *a == name)
+            .map(|(_, to)| *to)
+    }
+
     pub fn has_task(&self, name: &str) -> bool {
         self.tasks.contains(&name)
     }

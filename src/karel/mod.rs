@@ -32,6 +32,20 @@ pub static KAREL: DomainInfo = DomainInfo {
         "seeder",
         "doorKey",
     ],
+    aliases: &[
+        ("pickMarker", "pickUp(marker)"),
+        ("pick_marker", "pickUp(marker)"),
+        ("putMarker", "put(marker)"),
+        ("put_marker", "put(marker)"),
+        ("markersPresent", "present(marker)"),
+        ("markers_present", "present(marker)"),
+        ("noMarkersPresent", "not present(marker)"),
+        ("front_is_clear", "frontIsClear()"),
+        ("left_is_clear", "leftIsClear()"),
+        ("right_is_clear", "rightIsClear()"),
+        ("turn_left", "turnLeft()"),
+        ("turn_right", "turnRight()"),
+    ],
 };
 
 const FRONT_IS_CLEAR: Id = 0;

@@ -24,7 +24,12 @@ fn diagnostics() {
         got.sort();
         got.dedup();
         assert_eq!(got, expected, "codes of {}", path.display());
-        assert!(compiled.program.is_none());
+        let errors = compiled.diagnostics.iter().any(|d| d.is_error());
+        assert_eq!(
+            compiled.program.is_none(),
+            errors,
+            "a program is built exactly when there is no error"
+        );
         insta::assert_snapshot!(format!(
             "----- SOURCE\n{src}----- DIAGNOSTICS\n{}",
             render(&s, &compiled.diagnostics)
@@ -155,19 +160,27 @@ fn every_code_is_documented() {
     for f in walk(&crate::support::root().join("src")) {
         let text = std::fs::read_to_string(&f).expect("source");
         let bytes = text.as_bytes();
-        for (i, _) in text.match_indices("\"E") {
+        let hits = text.match_indices("\"E").chain(text.match_indices("\"W"));
+        for (i, _) in hits {
             let code = &text[i + 1..(i + 6).min(text.len())];
-            if code.len() == 5 && code[1..].bytes().all(|b| b.is_ascii_digit()) && bytes.get(i + 6) == Some(&b'"') {
+            if code.len() == 5
+                && code[1..].bytes().all(|b| b.is_ascii_digit())
+                && bytes.get(i + 6) == Some(&b'"')
+            {
                 in_src.insert(code.to_string());
             }
         }
     }
-    let docs = std::fs::read_to_string(crate::support::root().join("docs/errors.md")).expect("docs/errors.md");
+    let docs = std::fs::read_to_string(crate::support::root().join("docs/errors.md"))
+        .expect("docs/errors.md");
     let mut documented = std::collections::BTreeSet::new();
     for line in docs.lines() {
         if let Some(rest) = line.strip_prefix("### ") {
             let code = &rest[..5.min(rest.len())];
-            assert!(documented.insert(code.to_string()), "{code} documented twice");
+            assert!(
+                documented.insert(code.to_string()),
+                "{code} documented twice"
+            );
         }
     }
     assert_eq!(in_src, documented);

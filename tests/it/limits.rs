@@ -177,13 +177,20 @@ fn too_many_modules_is_a_diagnostic() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("tmp");
     for i in 0..1001 {
-        let body = format!("import karel;\nimport m{};\ndef p{i}() {{ move(); }}\n", i + 1);
+        let body = format!(
+            "import karel;\nimport m{};\ndef p{i}() {{ move(); }}\n",
+            i + 1
+        );
         std::fs::write(dir.join(format!("m{i}.regus")), body).expect("write");
     }
     let mut s = Session::with_env("karel");
     s.loader.lib_dirs.push(dir.clone());
     let id = s.add_source("main.regus", "import m0;\np0();\n");
     let c = s.compile(id);
-    assert!(codes(&c.diagnostics).contains(&"E0116"), "{:?}", codes(&c.diagnostics));
+    assert!(
+        codes(&c.diagnostics).contains(&"E0116"),
+        "{:?}",
+        codes(&c.diagnostics)
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
