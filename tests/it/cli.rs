@@ -316,3 +316,38 @@ fn usage_errors_exit_2() {
     );
     assert_eq!(code(&regusc(&["check", "no/such/file.regus"])), 1);
 }
+
+#[test]
+fn library_modules_from_lib_folders() {
+    let d = scratch("lib");
+    std::fs::create_dir_all(d.join("lib/skills")).expect("mkdir");
+    write(
+        &d,
+        "lib/skills/cleaning.regus",
+        "import karel;\n\n// Fig. 16: one floor of the house.\ndef clean_floor(o: marker) {\n    while (not present(o)) {\n        while (not present(o)) {\n            if (leftIsClear()) {\n                turnLeft();\n            }\n            if (not frontIsClear()) {\n                turnRight();\n            }\n            move();\n        }\n        pickUp(o);\n    }\n}\n",
+    );
+    let main = write(
+        &d,
+        "house.regus",
+        "import skills.cleaning;\nclean_floor(marker);\n",
+    );
+    let lib = d.join("lib").display().to_string();
+    let o = regusc(&[
+        "run",
+        &main,
+        "--lib",
+        &lib,
+        "--task",
+        "cleanHouse",
+        "--seed",
+        "5",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(json(&o)["reward"], 1.0);
+    // Without the folder, the module is not found.
+    let o = regusc(&["check", &main]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("E0105"), "{}", stderr(&o));
+}

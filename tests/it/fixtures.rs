@@ -86,6 +86,7 @@ fn formatting() {
         let once = regusc::fmt::format_source(&src).expect("fixture parses");
         let twice = regusc::fmt::format_source(&once).expect("output parses");
         assert_eq!(once, twice, "not idempotent: {}", path.display());
+        same_behaviour(&src, &once);
         insta::assert_snapshot!(once);
     });
 }
@@ -184,4 +185,33 @@ fn every_code_is_documented() {
         }
     }
     assert_eq!(in_src, documented);
+}
+
+/// A formatted program behaves exactly as the original: same reward, fuel and stop on a few tasks and
+/// seeds (for fixtures that are runnable Karel programs).
+fn same_behaviour(original: &str, formatted: &str) {
+    use regusc::domain::Domain;
+    let compile = |src: &str| {
+        let mut s = regusc::session::Session::with_env("karel");
+        let id = s.add_source("f.regus", src);
+        s.compile(id).program
+    };
+    let (Some(a), Some(b)) = (compile(original), compile(formatted)) else {
+        return;
+    };
+    for task in [
+        regusc::karel::Task::CleanHouse,
+        regusc::karel::Task::FourCorners,
+        regusc::karel::Task::Maze,
+    ] {
+        for seed in 0..5 {
+            let mut run = |p: &regusc::ir::Program| {
+                let mut k = regusc::karel::Karel::new(task);
+                k.reset_seed(seed);
+                let o = regusc::eval::run(p, &mut k, regusc::eval::Limits::default());
+                (o.reward, o.steps, o.terminated_by, o.skills)
+            };
+            assert_eq!(run(&a), run(&b), "{task:?} seed {seed}");
+        }
+    }
 }
