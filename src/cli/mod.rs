@@ -32,6 +32,7 @@ macro_rules! errln {
 
 mod check;
 mod run;
+mod world;
 
 use crate::diag::{ColorChoice, Diagnostic};
 use clap::{Parser, Subcommand, ValueEnum};
@@ -74,6 +75,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Evaluate a program on many seeds or worlds, in parallel.
     Eval(run::EvalArgs),
+    /// Write a task's seeded initial state as a world file.
+    World(world::WorldArgs),
 }
 
 /// Options every compiling command shares.
@@ -118,6 +121,7 @@ pub fn main() -> ExitCode {
         Command::Fmt(a) => check::fmt(&ctx, a),
         Command::Run(a) => run::run(&ctx, a),
         Command::Eval(a) => run::eval(&ctx, a),
+        Command::World(a) => world::world(&ctx, a),
     };
     ExitCode::from(code)
 }

@@ -113,7 +113,7 @@ fn report(ctx: &Ctx, s: &Session, diags: &[Diagnostic], format: Format) {
 }
 
 /// The `--task` flag, if given (an unknown name is a usage error).
-fn task_flag(ctx: &Ctx, flag: Option<&str>) -> Result<Option<Task>, u8> {
+pub(super) fn task_flag(ctx: &Ctx, flag: Option<&str>) -> Result<Option<Task>, u8> {
     let Some(name) = flag else { return Ok(None) };
     match Task::from_name(name) {
         Some(t) => Ok(Some(t)),

@@ -351,3 +351,39 @@ fn library_modules_from_lib_folders() {
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("E0105"), "{}", stderr(&o));
 }
+
+#[test]
+fn world_files_written_by_regusc_run_the_same() {
+    let d = scratch("worldout");
+    let w = d.join("maze3.world").display().to_string();
+    let o = regusc(&["world", "--task", "maze", "--seed", "3", "--out", &w]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = std::fs::read_to_string(&w).expect("written");
+    assert!(
+        text.contains("task maze") && text.contains("\ngrid\n"),
+        "{text}"
+    );
+    let from_seed = json(&regusc(&[
+        "run",
+        "programs/karel/maze.regus",
+        "--env",
+        "karel",
+        "--seed",
+        "3",
+        "--format",
+        "json",
+    ]));
+    let from_file = json(&regusc(&[
+        "run",
+        "programs/karel/maze.regus",
+        "--env",
+        "karel",
+        "--world",
+        &w,
+        "--format",
+        "json",
+    ]));
+    for k in ["reward", "steps", "terminated_by"] {
+        assert_eq!(from_seed[k], from_file[k], "{k}");
+    }
+}

@@ -194,3 +194,46 @@ fn too_many_modules_is_a_diagnostic() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn interpreter_limits_and_the_cancel_hook() {
+    use regusc::domain::{Domain, Termination};
+    use regusc::eval::{run, run_observed, CancelWith, Limits};
+    use regusc::karel::{Karel, Task};
+    let mut s = Session::with_env("karel");
+    let id = s.add_source(
+        "spin.regus",
+        "while (frontIsClear() or not frontIsClear()) { turnLeft(); }",
+    );
+    let program = s.compile(id).program.expect("compiles");
+    let mut k = Karel::new(Task::Harvester);
+    k.reset_seed(0);
+    let o = run(
+        &program,
+        &mut k,
+        Limits {
+            max_skills: 10,
+            ..Limits::default()
+        },
+    );
+    assert_eq!((o.terminated_by, o.skills), (Termination::Limit, 10));
+    k.reset_seed(0);
+    let o = run(
+        &program,
+        &mut k,
+        Limits {
+            max_iterations: 7,
+            ..Limits::default()
+        },
+    );
+    assert_eq!((o.terminated_by, o.skills), (Termination::Limit, 7));
+    k.reset_seed(0);
+    let mut polls = 0;
+    let mut cancel = CancelWith(|| {
+        polls += 1;
+        polls > 25
+    });
+    let o = run_observed(&program, &mut k, Limits::default(), &mut cancel);
+    assert_eq!(o.terminated_by, Termination::Cancelled);
+    assert_eq!(o.skills, 12, "polled before each iteration and each skill");
+}

@@ -1,0 +1,52 @@
+//! `regusc world`: write a task's seeded initial state as a world file.
+
+use super::{print_plain, Ctx};
+use crate::diag::Diagnostic;
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct WorldArgs {
+    /// The environment (only `karel` has world files).
+    #[arg(long, default_value = "karel")]
+    pub env: String,
+    /// The task whose generator draws the state.
+    #[arg(long)]
+    pub task: String,
+    /// The seed of the initial state.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Write to this file instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+pub fn world(ctx: &Ctx, a: WorldArgs) -> u8 {
+    if a.env != "karel" {
+        print_plain(ctx, &crate::session::unknown_env(&a.env));
+        return 2;
+    }
+    let task = match super::run::task_flag(ctx, Some(&a.task)) {
+        Ok(Some(t)) => t,
+        Ok(None) => return 2,
+        Err(code) => return code,
+    };
+    let text = format!(
+        "// initial state of task {}, seed {}, drawn by regusc\n{}",
+        task.name(),
+        a.seed,
+        task.generate(a.seed).to_text()
+    );
+    match &a.out {
+        Some(path) => {
+            if let Err(e) = std::fs::write(path, text) {
+                print_plain(
+                    ctx,
+                    &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", path.display())),
+                );
+                return 1;
+            }
+        }
+        None => out!("{text}"),
+    }
+    0
+}
