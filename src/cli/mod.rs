@@ -5,6 +5,7 @@
 //! Exit codes: 0 success, 1 diagnostics (the program or an input is wrong), 2 usage errors.
 
 mod check;
+mod convert;
 mod run;
 
 use crate::diag::{ColorChoice, Diagnostic};
@@ -48,6 +49,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Evaluate a program on many seeds or worlds, in parallel.
     Eval(run::EvalArgs),
+    /// Convert a program between ReGuS and the LEAPS Karel DSL token format.
+    Convert(convert::ConvertArgs),
 }
 
 /// Options every compiling command shares.
@@ -92,6 +95,7 @@ pub fn main() -> ExitCode {
         Command::Fmt(a) => check::fmt(&ctx, a),
         Command::Run(a) => run::run(&ctx, a),
         Command::Eval(a) => run::eval(&ctx, a),
+        Command::Convert(a) => convert::convert(&ctx, a),
     };
     ExitCode::from(code)
 }
