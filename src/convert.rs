@@ -30,7 +30,8 @@
 //! * **REPEAT** has no ReGuS counterpart (ReGuS has no counted loop): `REPEAT R=n r( s r)` is expanded
 //!   into n copies of `s`, and `R=0` into `skip;`. The expansion is bounded ([`MAX_STATEMENTS`]); nested
 //!   REPEATs beyond it are an error, not an exhausted memory. LEAPS → ReGuS → LEAPS is therefore the
-//!   identity only on programs without REPEAT.
+//!   identity only on programs without REPEAT (and writing `noMarkersPresent`, not the equivalent
+//!   `not c( markersPresent c)`, which the export normalizes to `noMarkersPresent`).
 //! * **`else if`**: an `ELSE e( … e)` block that holds exactly one `IF`/`IFELSE` is read as an `else if`
 //!   arm, and an `else if` chain is written as nested `IFELSE`s, so both round trips are the identity.
 //! * **Negation**: LEAPS allows one level (`not c( atom c)`); on import deeper nesting is accepted, as
@@ -269,7 +270,11 @@ impl IntoDiagnostic for LeapsError {
                 span,
                 suggestion,
             } => {
-                let hint = if let Some(s) = suggestion {
+                let glued = token.len() > 2 && (token.contains('(') || token.contains(')'));
+                let hint = if glued {
+                    "LEAPS tokens are separated by spaces: write `c( frontIsClear c)`, not `c(frontIsClear`"
+                        .to_string()
+                } else if let Some(s) = suggestion {
                     format!("did you mean `{s}`?")
                 } else if token.contains('(') || token.contains(')') {
                     "LEAPS tokens are separated by spaces: write `c( frontIsClear c)`, not `c(frontIsClear)`"
@@ -288,14 +293,16 @@ impl IntoDiagnostic for LeapsError {
                     .with_hint(hint)
             }
             LeapsError::MismatchedBracket { found, span, open } => match open {
-                Some((o, ospan)) => Diagnostic::error(code, message)
-                    .with_label(span, format!("expected `{}` here", closer_of(o)))
-                    .with_secondary(ospan, format!("this `{o}` is still open"))
-                    .with_hint(format!(
-                        "close the `{o}` with `{}` before `{found}`",
-                        closer_of(o)
-                    )),
-                None => Diagnostic::error(code, message)
+                Some((o, ospan)) => {
+                    Diagnostic::error(code, format!("`{found}` does not close `{o}`"))
+                        .with_label(span, format!("expected `{}` here", closer_of(o)))
+                        .with_secondary(ospan, format!("this `{o}` is still open"))
+                        .with_hint(format!(
+                            "close the `{o}` with `{}` before `{found}`",
+                            closer_of(o)
+                        ))
+                }
+                None => Diagnostic::error(code, format!("unmatched `{found}`"))
                     .with_label(span, "nothing is open here")
                     .with_hint("remove it, or add the opening bracket it belongs to"),
             },
@@ -947,13 +954,16 @@ impl<'a> Exporter<'a> {
             }
             return;
         };
+        // The condition is written in every case below but the last; check it in that one too.
+        let mut cond = Vec::new();
+        self.cond(c, &mut cond);
         let then = self.block(b);
         let mut other = Vec::new();
         self.if_chain(rest, otherwise, &mut other);
         match (then.is_empty(), other.is_empty()) {
             (false, false) => {
                 out.push("IFELSE");
-                self.cond(c, out);
+                out.extend(cond);
                 out.push("i(");
                 out.extend(then);
                 out.extend(["i)", "ELSE", "e("]);
@@ -962,7 +972,7 @@ impl<'a> Exporter<'a> {
             }
             (false, true) => {
                 out.push("IF");
-                self.cond(c, out);
+                out.extend(cond);
                 out.push("i(");
                 out.extend(then);
                 out.push("i)");
@@ -1090,7 +1100,10 @@ pub fn to_leaps(m: &Module) -> Result<String, Vec<LeapsError>> {
         });
     }
     if !ex.errors.is_empty() {
-        ex.errors.sort_by_key(|e| e.span().start);
+        ex.errors
+            .sort_by_key(|e| (e.span().start, e.span().end, e.code()));
+        // A procedure inlined twice reports its problems once.
+        ex.errors.dedup();
         return Err(ex.errors);
     }
     let mut out = vec!["DEF", "run", "m("];

@@ -6,6 +6,7 @@
 
 mod artifact;
 mod cli;
+mod convert;
 mod fixtures;
 mod limits;
 mod support;
