@@ -59,8 +59,8 @@
 //! | E0605 | a REPEAT count that is not `R=0` … `R=19` | `REPEAT R=20 r( move r)` |
 //! | E0606 | tokens after the closing `m)` | `DEF run m( move m) turnLeft` |
 //! | E0607 | a known token where it cannot stand | `DEF run m( WHILE c( move c) w( move w) m)` |
-//! | E0608 | nesting deeper than [`MAX_DEPTH`] | `WHILE c( frontIsClear c) w(` repeated 100 times |
-//! | E0609 | REPEAT expands into more than [`MAX_STATEMENTS`] statements | `REPEAT R=19 r(` nested 6 deep |
+//! | E0608 | nesting deeper than [`MAX_DEPTH`] (blocks and `not`s on import, inlined calls on export) | `WHILE c( frontIsClear c) w(` repeated 100 times |
+//! | E0609 | REPEAT expands into more than [`MAX_STATEMENTS`] statements, or inlining into more than [`MAX_TOKENS`] tokens | `REPEAT R=19 r(` nested 6 deep |
 //! | E0610 | (export) a ReGuS construct LEAPS cannot express | `while (frontIsClear() and leftIsClear()) move();` |
 //! | E0611 | (export) a skill or predicate with no LEAPS name | `pickUp(key);` |
 //! | E0612 | (export) a recursive procedure | `def f() { f(); } f();` |
@@ -76,6 +76,8 @@ use std::collections::HashMap;
 pub const MAX_DEPTH: usize = 32;
 /// The most statements a LEAPS program may expand into (REPEAT copies its body).
 pub const MAX_STATEMENTS: usize = 100_000;
+/// The most tokens that inlining procedures may produce on export.
+pub const MAX_TOKENS: usize = 1_000_000;
 /// The largest REPEAT count of the LEAPS DSL (`R=0` … `R=19`).
 pub const MAX_REPEAT: u32 = 19;
 
@@ -189,7 +191,7 @@ pub enum LeapsError {
     },
     #[error("nesting is too deep")]
     TooDeep { span: Span },
-    #[error("REPEAT expands into too many statements")]
+    #[error("the program expands into too many statements")]
     TooLarge { span: Span },
     #[error("LEAPS cannot express {what}")]
     Unsupported {
@@ -205,8 +207,8 @@ pub enum LeapsError {
     },
     #[error("recursive procedure `{name}`")]
     Recursion { name: String, span: Span },
-    #[error("nothing to write in LEAPS")]
-    EmptyBody { what: &'static str, span: Span },
+    #[error("{}", if *.program { "the program has no statement to write in LEAPS" } else { "LEAPS cannot express an empty `while` body" })]
+    EmptyBody { program: bool, span: Span },
 }
 
 impl LeapsError {
@@ -362,12 +364,10 @@ impl IntoDiagnostic for LeapsError {
                 .with_label(span, format!("more than {MAX_DEPTH} levels deep here"))
                 .with_hint("LEAPS programs are small; flatten the nesting"),
             LeapsError::TooLarge { span } => Diagnostic::error(code, message)
-                .with_label(
-                    span,
-                    format!("the expansion passes {MAX_STATEMENTS} statements here"),
-                )
+                .with_label(span, "the expansion passes the limit here")
                 .with_hint(
-                    "ReGuS has no counted loop, so REPEAT is copied out; use smaller counts",
+                    "REPEAT (on import) and procedures (on export) are copied out: \
+                     use smaller counts, or fewer nested calls",
                 ),
             LeapsError::Unsupported { what, span, hint } => Diagnostic::error(code, message)
                 .with_label(span, format!("{what} here"))
@@ -415,9 +415,20 @@ impl IntoDiagnostic for LeapsError {
             LeapsError::Recursion { name, span } => Diagnostic::error(code, message)
                 .with_label(span, format!("`{name}` calls itself here"))
                 .with_hint("procedures are inlined into the LEAPS program, so they cannot recurse"),
-            LeapsError::EmptyBody { what, span } => Diagnostic::error(code, message)
-                .with_label(span, what)
-                .with_hint("LEAPS blocks are never empty: give it a statement"),
+            LeapsError::EmptyBody { program, span } => Diagnostic::error(code, message)
+                .with_label(
+                    span,
+                    if program {
+                        "nothing runs in this program"
+                    } else {
+                        "this loop's body does nothing"
+                    },
+                )
+                .with_hint(if program {
+                    "a LEAPS program needs at least one action or loop (`skip;` is dropped)"
+                } else {
+                    "LEAPS blocks are never empty: give the loop a statement (`skip;` is dropped)"
+                }),
         }
     }
 }
@@ -668,7 +679,6 @@ impl<'a> Parser<'a> {
     fn stmt(&mut self, out: &mut Vec<Stmt>) -> R<()> {
         let (t, span) = self.next("a statement")?;
         if let Some((_, name, arg)) = ACTIONS.iter().find(|(l, _, _)| *l == t) {
-            self.add(1, span)?;
             out.push(Stmt {
                 annotations: Vec::new(),
                 kind: StmtKind::Call(call(name, *arg, span)),
@@ -732,7 +742,6 @@ impl<'a> Parser<'a> {
                 let body = self.block("r(", open)?;
                 let whole = span.to(body.span);
                 if n == 0 {
-                    self.add(1, whole)?;
                     out.push(Stmt {
                         annotations: Vec::new(),
                         kind: StmtKind::Skip,
@@ -753,7 +762,6 @@ impl<'a> Parser<'a> {
             .toks
             .get(self.pos.saturating_sub(1))
             .map_or(span, |t| t.span);
-        self.add(1, span)?;
         out.push(Stmt {
             annotations: Vec::new(),
             kind,
@@ -762,6 +770,7 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
+    /// Count the statements a REPEAT adds beyond its body (the input's own are bounded by its size).
     fn add(&mut self, n: usize, span: Span) -> R<()> {
         self.statements = self.statements.saturating_add(n);
         if self.statements > MAX_STATEMENTS {
@@ -838,6 +847,10 @@ struct Exporter<'a> {
     /// Procedures being inlined, innermost last, with their parameter → argument maps.
     frames: Vec<(&'a str, HashMap<String, String>)>,
     errors: Vec<LeapsError>,
+    /// The nesting of the block being written (top-level statements: 0).
+    depth: usize,
+    /// Tokens produced by inlining so far (procedures that call others twice grow exponentially).
+    inlined: usize,
 }
 
 impl<'a> Exporter<'a> {
@@ -933,12 +946,35 @@ impl<'a> Exporter<'a> {
         out.push("c)");
     }
 
-    fn block(&mut self, b: &'a Block) -> Vec<&'static str> {
+    /// One level deeper; false (reported once) when the output would nest deeper than
+    /// [`parse_leaps`] accepts (its `m(` is a level too).
+    fn deeper(&mut self, span: Span) -> bool {
+        self.depth += 1;
+        if self.depth < MAX_DEPTH {
+            return true;
+        }
+        if !self
+            .errors
+            .iter()
+            .any(|e| matches!(e, LeapsError::TooDeep { .. }))
+        {
+            self.errors.push(LeapsError::TooDeep { span });
+        }
+        self.depth -= 1;
+        false
+    }
+
+    /// A block's tokens; `None` when it is too deep (reported), so that no empty-body error follows.
+    fn block(&mut self, b: &'a Block) -> Option<Vec<&'static str>> {
+        if !self.deeper(b.span) {
+            return None;
+        }
         let mut out = Vec::new();
         for s in &b.stmts {
             self.stmt(s, &mut out);
         }
-        out
+        self.depth -= 1;
+        Some(out)
     }
 
     /// `if (c) then else rest`, where the rest is the later arms and the `else`.
@@ -950,16 +986,26 @@ impl<'a> Exporter<'a> {
     ) {
         let Some(((c, b), rest)) = arms.split_first() else {
             if let Some(b) = otherwise {
-                out.extend(self.block(b));
+                out.extend(self.block(b).unwrap_or_default());
             }
             return;
         };
         // The condition is written in every case below but the last; check it in that one too.
         let mut cond = Vec::new();
         self.cond(c, &mut cond);
-        let then = self.block(b);
+        let Some(then) = self.block(b) else {
+            return;
+        };
         let mut other = Vec::new();
-        self.if_chain(rest, otherwise, &mut other);
+        // Each later arm is one `e(` deeper.
+        if !rest.is_empty() || otherwise.is_some() {
+            let at = rest.first().map_or(c.span, |(c, _)| c.span);
+            if !self.deeper(at) {
+                return;
+            }
+            self.if_chain(rest, otherwise, &mut other);
+            self.depth -= 1;
+        }
         match (then.is_empty(), other.is_empty()) {
             (false, false) => {
                 out.push("IFELSE");
@@ -995,12 +1041,20 @@ impl<'a> Exporter<'a> {
     fn stmt(&mut self, s: &'a Stmt, out: &mut Vec<&'static str>) {
         match &s.kind {
             StmtKind::While { cond, body } => {
-                let b = self.block(body);
+                let Some(b) = self.block(body) else {
+                    return;
+                };
                 if b.is_empty() {
-                    self.errors.push(LeapsError::EmptyBody {
-                        what: "this `while` has an empty body",
-                        span: s.span,
+                    // (A body cut at the nesting or size limit is not the program's fault.)
+                    let cut = self.errors.iter().any(|e| {
+                        matches!(e, LeapsError::TooDeep { .. } | LeapsError::TooLarge { .. })
                     });
+                    if !cut {
+                        self.errors.push(LeapsError::EmptyBody {
+                            program: false,
+                            span: s.span,
+                        });
+                    }
                     return;
                 }
                 out.push("WHILE");
@@ -1040,6 +1094,9 @@ impl<'a> Exporter<'a> {
             });
             return;
         }
+        if self.inlined > MAX_TOKENS {
+            return;
+        }
         if def.params.len() != c.args.len() {
             // The checker reports the arity; here it just has no LEAPS form.
             self.errors.push(LeapsError::NoLeapsName {
@@ -1056,8 +1113,20 @@ impl<'a> Exporter<'a> {
             .zip(self.args(c))
             .collect();
         self.frames.push((name, map));
-        let body = self.block(&def.body);
+        let body = self.block(&def.body).unwrap_or_default();
         self.frames.pop();
+        self.inlined = self.inlined.saturating_add(body.len());
+        if self.inlined > MAX_TOKENS {
+            // Reported once, at the innermost call that passed the limit.
+            if !self
+                .errors
+                .iter()
+                .any(|e| matches!(e, LeapsError::TooLarge { .. }))
+            {
+                self.errors.push(LeapsError::TooLarge { span: c.span });
+            }
+            return;
+        }
         out.extend(body);
     }
 }
@@ -1069,6 +1138,8 @@ pub fn to_leaps(m: &Module) -> Result<String, Vec<LeapsError>> {
         defs: HashMap::new(),
         frames: Vec::new(),
         errors: Vec::new(),
+        inlined: 0,
+        depth: 0,
     };
     for item in &m.items {
         if let Item::Def(d) = item {
@@ -1095,7 +1166,7 @@ pub fn to_leaps(m: &Module) -> Result<String, Vec<LeapsError>> {
     }
     if body.is_empty() && ex.errors.is_empty() {
         ex.errors.push(LeapsError::EmptyBody {
-            what: "no statement to run",
+            program: true,
             span: Span::new(m.span.file, m.span.start as usize, m.span.start as usize),
         });
     }

@@ -405,6 +405,35 @@ fn export_errors_have_codes_and_spans() {
         export_errors("def f() { move(); g(); }\ndef g() { f(); }\nf();"),
         pairs(&[("E0612", "f()")])
     );
+    // Inlining is bounded: in depth, and in size (each procedure calls the next one twice).
+    let chain: String = (0..40)
+        .map(|i| format!("def p{i}() {{ p{}(); }}\n", i + 1))
+        .collect::<String>()
+        + "def p40() { move(); }\np0();\n";
+    let errs = export_errors(&chain);
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    assert_eq!(errs[0].0, "E0608");
+    // Whatever is exported reads back: 31 nested loops do, 32 are too deep.
+    let nest =
+        |k: usize| "while (not frontIsClear()) {\n".repeat(k) + "move();\n" + &"}\n".repeat(k);
+    let leaps = to_leaps_ok(&nest(31));
+    assert_eq!(to_regus(&leaps), canonical_regus(&nest(31)));
+    assert_eq!(export_errors(&nest(32))[0].0, "E0608");
+    let chain = "if (frontIsClear()) { move(); }\n".to_string()
+        + &"else if (leftIsClear()) { move(); }\n".repeat(40);
+    let errs = export_errors(&chain);
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    assert_eq!(errs[0], ("E0608".to_string(), "{ move(); }".to_string()));
+    let chain = "if (frontIsClear()) { move(); }\n".to_string()
+        + &"else if (leftIsClear()) { move(); }\n".repeat(30);
+    assert_eq!(to_regus(&to_leaps_ok(&chain)), canonical_regus(&chain));
+    let doubling: String = (0..30)
+        .map(|i| format!("def p{i}() {{ p{}(); p{}(); }}\n", i + 1, i + 1))
+        .collect::<String>()
+        + "def p30() { move(); }\np0();\n";
+    let errs = export_errors(&doubling);
+    assert_eq!(errs.len(), 1, "{errs:?}");
+    assert_eq!(errs[0].0, "E0609");
     assert_eq!(
         export_errors("while (frontIsClear()) { skip; }"),
         pairs(&[("E0613", "while (frontIsClear()) { skip; }")])
