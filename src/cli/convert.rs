@@ -10,7 +10,7 @@ use crate::convert;
 use crate::diag::{Diagnostic, IntoDiagnostic};
 use crate::span::SourceMap;
 use clap::ValueEnum;
-use std::io::Read;
+use std::io::{Read, Write};
 use std::path::PathBuf;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -89,13 +89,15 @@ pub fn convert(ctx: &Ctx, a: ConvertArgs) -> u8 {
             }
         }
     };
+    // Written without `print!`, which panics on a closed pipe (`regusc convert … | head`).
     match result {
         Ok(out) => {
-            print!("{out}");
+            let _ = std::io::stdout().lock().write_all(out.as_bytes());
             0
         }
         Err(diags) => {
-            eprint!("{}", crate::diag::render(&map, &diags, ctx.color));
+            let text = crate::diag::render(&map, &diags, ctx.color);
+            let _ = std::io::stderr().lock().write_all(text.as_bytes());
             1
         }
     }
