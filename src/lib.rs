@@ -46,6 +46,7 @@
 pub mod ast;
 pub mod check;
 pub mod cli;
+pub mod convert;
 pub mod diag;
 pub mod domain;
 pub mod eval;

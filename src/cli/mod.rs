@@ -31,6 +31,7 @@ macro_rules! errln {
 }
 
 mod check;
+mod convert;
 mod run;
 mod world;
 
@@ -77,6 +78,8 @@ pub enum Command {
     Eval(run::EvalArgs),
     /// Write a task's seeded initial state as a world file.
     World(world::WorldArgs),
+    /// Convert a program between ReGuS and the LEAPS Karel DSL token format.
+    Convert(convert::ConvertArgs),
 }
 
 /// Options every compiling command shares.
@@ -122,6 +125,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::run(&ctx, a),
         Command::Eval(a) => run::eval(&ctx, a),
         Command::World(a) => world::world(&ctx, a),
+        Command::Convert(a) => convert::convert(&ctx, a),
     };
     ExitCode::from(code)
 }

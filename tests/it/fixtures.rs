@@ -205,7 +205,7 @@ fn same_behaviour(original: &str, formatted: &str) {
         regusc::karel::Task::Maze,
     ] {
         for seed in 0..5 {
-            let mut run = |p: &regusc::ir::Program| {
+            let run = |p: &regusc::ir::Program| {
                 let mut k = regusc::karel::Karel::new(task);
                 k.reset_seed(seed);
                 let o = regusc::eval::run(p, &mut k, regusc::eval::Limits::default());
