@@ -1,8 +1,8 @@
 //! Finding, reading and parsing the modules a program imports, in dependency order.
 //!
 //! A module path `a.b` names `a/b.regus` in the embedded standard library (the domain declaration
-//! modules such as `karel`), then in each `--lib` folder in order, then in the folder of the importing
-//! file. Missing modules and import cycles are diagnostics; the walk is iterative, so a long chain of
+//! modules such as `karel`, and library modules such as `karel.moves`), then in each `--lib` folder in
+//! order, then in the folder of the importing file. Missing modules and import cycles are diagnostics; the walk is iterative, so a long chain of
 //! imports cannot overflow the stack.
 
 use crate::ast::{Item, Module};
@@ -21,6 +21,9 @@ pub fn domains() -> &'static [&'static DomainInfo] {
     static ALL: [&DomainInfo; 1] = [&crate::karel::KAREL];
     &ALL
 }
+
+/// The library modules of the standard library (besides the domains), by dotted name.
+pub const STDLIB: &[(&str, &str)] = &[("karel.moves", include_str!("../stdlib/karel/moves.regus"))];
 
 pub fn find_domain(name: &str) -> Option<&'static DomainInfo> {
     domains().iter().copied().find(|d| d.name == name)
@@ -251,6 +254,10 @@ impl Loader {
             let id = map.add(format!("<stdlib>/{}.regus", d.name), d.module);
             return Some((id, Some(d)));
         }
+        if let Some((n, text)) = STDLIB.iter().find(|(n, _)| *n == name) {
+            let id = map.add(format!("<stdlib>/{}.regus", n.replace('.', "/")), *text);
+            return Some((id, None));
+        }
         let rel: PathBuf = name.split('.').collect::<PathBuf>().with_extension("regus");
         let mut searched = Vec::new();
         let dirs = self
@@ -281,7 +288,11 @@ impl Loader {
                 };
             }
         }
-        let suggestion = did_you_mean(name, domains().iter().map(|d| d.name)).map(str::to_string);
+        let known = domains()
+            .iter()
+            .map(|d| d.name)
+            .chain(STDLIB.iter().map(|(n, _)| *n));
+        let suggestion = did_you_mean(name, known).map(str::to_string);
         diags.push(
             ResolveError::NotFound {
                 name: name.to_string(),

@@ -37,11 +37,16 @@ fn diagnostics() {
     });
 }
 
-/// Every program under `programs/` checks without errors and is formatted.
+/// Every program under `programs/` and every module under `stdlib/` checks without errors and is
+/// formatted.
 #[test]
 fn program_library_checks_and_is_formatted() {
     let mut n = 0;
-    for entry in walk(&crate::support::root().join("programs")) {
+    let root = crate::support::root();
+    let files = walk(&root.join("programs"))
+        .into_iter()
+        .chain(walk(&root.join("stdlib")));
+    for entry in files {
         if entry.extension().is_none_or(|e| e != "regus") {
             continue;
         }
@@ -214,4 +219,38 @@ fn same_behaviour(original: &str, formatted: &str) {
             assert_eq!(run(&a), run(&b), "{task:?} seed {seed}");
         }
     }
+}
+
+/// Every file under `stdlib/` is embedded, under its dotted name, with the same text.
+#[test]
+fn the_stdlib_folder_is_what_is_embedded() {
+    let root = crate::support::root().join("stdlib");
+    let mut n = 0;
+    for f in walk(&root) {
+        let rel = f
+            .strip_prefix(&root)
+            .expect("under stdlib")
+            .with_extension("");
+        let name: Vec<String> = rel
+            .iter()
+            .map(|c| c.to_string_lossy().into_owned())
+            .collect();
+        let name = name.join(".");
+        let text = std::fs::read_to_string(&f).expect("utf-8");
+        let embedded = regusc::resolve::find_domain(&name)
+            .map(|d| d.module)
+            .or_else(|| {
+                regusc::resolve::STDLIB
+                    .iter()
+                    .find(|(m, _)| *m == name)
+                    .map(|(_, t)| *t)
+            })
+            .unwrap_or_else(|| panic!("stdlib/{} is not embedded", rel.display()));
+        assert_eq!(embedded, text, "{name}");
+        n += 1;
+    }
+    assert_eq!(
+        n,
+        regusc::resolve::domains().len() + regusc::resolve::STDLIB.len()
+    );
 }
