@@ -387,3 +387,31 @@ fn world_files_written_by_regusc_run_the_same() {
         assert_eq!(from_seed[k], from_file[k], "{k}");
     }
 }
+
+/// Bad world files, through `regusc run --world`: exit 1, the code named in the file's header, and
+/// the rendered diagnostic (with line and column) in the snapshot.
+#[test]
+fn bad_world_files() {
+    let noop = "tests/fixtures/worlds/skip.regus";
+    insta::glob!("../fixtures", "worlds/*.world", |path| {
+        let rel = path
+            .strip_prefix(crate::support::root())
+            .expect("in crate")
+            .display()
+            .to_string();
+        let text = std::fs::read_to_string(path).expect("utf-8");
+        let expect = crate::support::header(&text, "expect");
+        let mut args = vec!["run", noop, "--env", "karel", "--world", rel.as_str()];
+        let extra = crate::support::header(&text, "args");
+        let extra: Vec<&str> = extra.iter().flat_map(|a| a.split_whitespace()).collect();
+        args.extend(extra);
+        let o = regusc(&args);
+        assert_eq!(code(&o), 1, "{rel}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(
+            err.contains(&format!("error[{}]", expect[0])),
+            "{rel}: {err}"
+        );
+        insta::assert_snapshot!(format!("----- WORLD\n{text}----- STDERR\n{err}"));
+    });
+}
