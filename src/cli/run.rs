@@ -71,7 +71,8 @@ pub struct EvalArgs {
     pub format: Format,
 }
 
-/// Compile `file`; on errors, show them and return the exit code.
+/// Compile `file` for a domain that has an environment; on errors, show them and return the exit
+/// code.
 fn compile(
     ctx: &Ctx,
     c: &CompileArgs,
@@ -98,10 +99,19 @@ fn compile(
     if !compiled.diagnostics.is_empty() {
         report(ctx, &s, &compiled.diagnostics, format);
     }
-    match compiled.program {
-        Some(p) => Ok((s, p)),
-        None => Err(1),
+    let program = compiled.program.ok_or(1u8)?;
+    // Only Karel has runnable tasks so far; other domains add an environment here.
+    if program.domain.name != "karel" {
+        print_plain(
+            ctx,
+            &Diagnostic::error(
+                "E0506",
+                format!("no environment runs domain `{}` yet", program.domain.name),
+            ),
+        );
+        return Err(2);
     }
+    Ok((s, program))
 }
 
 fn report(ctx: &Ctx, s: &Session, diags: &[Diagnostic], format: Format) {
@@ -211,17 +221,6 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
         Ok(x) => x,
         Err(code) => return code,
     };
-    // Only Karel has runnable tasks so far; other domains add an arm here.
-    if program.domain.name != "karel" {
-        print_plain(
-            ctx,
-            &Diagnostic::error(
-                "E0506",
-                format!("no environment runs domain `{}` yet", program.domain.name),
-            ),
-        );
-        return 2;
-    }
     let flag = match task_flag(ctx, a.task.as_deref()) {
         Ok(t) => t,
         Err(code) => return code,
@@ -427,16 +426,6 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
         Ok(x) => x,
         Err(code) => return code,
     };
-    if program.domain.name != "karel" {
-        print_plain(
-            ctx,
-            &Diagnostic::error(
-                "E0506",
-                format!("no environment runs domain `{}` yet", program.domain.name),
-            ),
-        );
-        return 2;
-    }
     let flag = match task_flag(ctx, a.task.as_deref()) {
         Ok(t) => t,
         Err(code) => return code,
