@@ -376,14 +376,26 @@ pub fn clean_house_candidates() -> Vec<(usize, usize)> {
     out
 }
 
+/// The cleanHouse state before the garbage is placed (the map, the hero, the dustbin), and the cells
+/// the garbage is drawn from; computed once.
+fn clean_house_base() -> &'static (World, Vec<(usize, usize)>) {
+    static BASE: std::sync::OnceLock<(World, Vec<(usize, usize)>)> = std::sync::OnceLock::new();
+    BASE.get_or_init(|| {
+        let mut w = clean_house_map();
+        w.set_hero(1, 13, Dir::South);
+        w.set_markers(2, 12, 2);
+        let allowed = clean_house_candidates()
+            .into_iter()
+            .filter(|p| !CLEAN_HOUSE_EXCLUDED.contains(p))
+            .collect();
+        (w, allowed)
+    })
+}
+
 fn gen_clean_house(rng: &mut ChaCha8Rng) -> World {
-    let mut w = clean_house_map();
-    w.set_hero(1, 13, Dir::South);
-    w.set_markers(2, 12, 2);
-    let mut allowed: Vec<(usize, usize)> = clean_house_candidates()
-        .into_iter()
-        .filter(|p| !CLEAN_HOUSE_EXCLUDED.contains(p))
-        .collect();
+    let (base, allowed) = clean_house_base();
+    let mut w = base.clone();
+    let mut allowed = allowed.clone();
     sample_in_place(&mut allowed, 10, rng);
     for &(r, c) in allowed.iter().take(10) {
         w.set_markers(r, c, 1);
