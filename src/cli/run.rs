@@ -71,8 +71,7 @@ pub struct EvalArgs {
     pub format: Format,
 }
 
-/// Compile `file` for a domain that has an environment; on errors, show them and return the exit
-/// code.
+/// Compile `file`; on errors, show them and return the exit code.
 fn compile(
     ctx: &Ctx,
     c: &CompileArgs,
@@ -99,18 +98,9 @@ fn compile(
     if !compiled.diagnostics.is_empty() {
         report(ctx, &s, &compiled.diagnostics, format);
     }
+    // Karel is the only domain so far, so every program that compiles runs in a `Karel`; a second
+    // domain brings its environment here.
     let program = compiled.program.ok_or(1u8)?;
-    // Only Karel has runnable tasks so far; other domains add an environment here.
-    if program.domain.name != "karel" {
-        print_plain(
-            ctx,
-            &Diagnostic::error(
-                "E0506",
-                format!("no environment runs domain `{}` yet", program.domain.name),
-            ),
-        );
-        return Err(2);
-    }
     Ok((s, program))
 }
 

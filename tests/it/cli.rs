@@ -415,3 +415,16 @@ fn bad_world_files() {
         insta::assert_snapshot!(format!("----- WORLD\n{text}----- STDERR\n{err}"));
     });
 }
+
+#[test]
+fn missing_task_and_unwritable_output() {
+    let d = scratch("notask");
+    let p = write(&d, "walk.regus", "move();\n");
+    let o = regusc(&["run", &p, "--env", "karel"]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("error[E0505]"), "{}", stderr(&o));
+    let bad = d.join("no/such/dir/out.svg").display().to_string();
+    let o = regusc(&["run", &p, "--env", "karel", "--task", "maze", "--svg", &bad]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("error[E0503]"), "{}", stderr(&o));
+}
