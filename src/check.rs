@@ -270,6 +270,32 @@ struct Scope {
 }
 
 impl Scope {
+    fn declarations(&self) -> ir::Declarations {
+        let decls = |m: &HashMap<String, Sig>| {
+            let mut v: Vec<ir::Decl> = m
+                .iter()
+                .map(|(name, s)| ir::Decl {
+                    name: name.clone(),
+                    host: s.host,
+                    params: s.params.clone(),
+                })
+                .collect();
+            v.sort_by_key(|d| d.host);
+            v
+        };
+        let mut objects: Vec<(String, String, Id)> = self
+            .objects
+            .iter()
+            .map(|(n, (t, h, _))| (n.clone(), t.clone(), *h))
+            .collect();
+        objects.sort();
+        ir::Declarations {
+            predicates: decls(&self.preds),
+            skills: decls(&self.skills),
+            objects,
+        }
+    }
+
     fn kind(&self, name: &str) -> Option<Callable> {
         if self.preds.contains_key(name) {
             Some(Callable::Pred)
@@ -425,6 +451,7 @@ pub fn check(
             domain,
             procs,
             body,
+            declarations: c.scope.declarations(),
         }),
         _ => None,
     };

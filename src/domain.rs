@@ -33,6 +33,8 @@ pub struct DomainInfo {
     /// Names other systems use (LEAPS, the artifact's Python DSL), and what to write instead; offered as
     /// hints when a program uses one of them.
     pub aliases: &'static [(&'static str, &'static str)],
+    /// Pairs of skills that undo each other; the synthesizer never puts one right after the other.
+    pub inverse_skills: &'static [(&'static str, &'static str)],
 }
 
 impl DomainInfo {
@@ -145,5 +147,11 @@ pub trait Domain {
     /// The reward that counts as success (1.0 for every Karel task).
     fn goal_reward(&self) -> f64 {
         1.0
+    }
+    /// Where the agent is, as a number that changes when it moves (Karel: the hero's cell). The
+    /// synthesizer uses it to tell whether a loop body has made progress; a domain without a notion
+    /// of position may keep the default.
+    fn agent_position(&self) -> u64 {
+        0
     }
 }

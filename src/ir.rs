@@ -128,12 +128,62 @@ pub struct Proc {
     pub span: Span,
 }
 
+/// A declared predicate or skill: its name, its host id and its parameter types.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Decl {
+    pub name: String,
+    pub host: Id,
+    pub params: Vec<String>,
+}
+
+/// What the domain module declares, as checked (for tools that enumerate programs, like `synth`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Declarations {
+    pub predicates: Vec<Decl>,
+    pub skills: Vec<Decl>,
+    /// `(name, type, host id)`
+    pub objects: Vec<(String, String, Id)>,
+}
+
+impl Declarations {
+    /// Every way to apply a declaration to objects of the right types: `(host id, arguments, text)`,
+    /// such as `(3, [0], "pickUp(marker)")`, in host-id order, objects in name order.
+    pub fn instances(&self, decls: &[Decl]) -> Vec<(Id, Vec<Id>, String)> {
+        let mut out = Vec::new();
+        for d in decls {
+            let mut tuples: Vec<(Vec<Id>, Vec<&str>)> = vec![(Vec::new(), Vec::new())];
+            for ty in &d.params {
+                let objs: Vec<&(String, String, Id)> =
+                    self.objects.iter().filter(|(_, t, _)| t == ty).collect();
+                tuples = tuples
+                    .into_iter()
+                    .flat_map(|(ids, names)| {
+                        objs.iter().map(move |(n, _, h)| {
+                            let mut ids = ids.clone();
+                            ids.push(*h);
+                            let mut names = names.clone();
+                            names.push(n.as_str());
+                            (ids, names)
+                        })
+                    })
+                    .collect();
+            }
+            for (ids, names) in tuples {
+                out.push((d.host, ids, format!("{}({})", d.name, names.join(", "))));
+            }
+        }
+        out
+    }
+}
+
 /// A checked, runnable program.
 #[derive(Clone, Debug)]
 pub struct Program {
     pub domain: &'static DomainInfo,
     pub procs: Vec<Proc>,
     pub body: Vec<Node>,
+    /// The domain's declarations the program was checked against.
+    pub declarations: Declarations,
 }
 
 impl Program {

@@ -57,3 +57,4 @@ pub mod resolve;
 pub mod session;
 pub mod span;
 pub mod syntax;
+pub mod synth;

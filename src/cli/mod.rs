@@ -33,6 +33,7 @@ macro_rules! errln {
 mod check;
 mod convert;
 mod run;
+mod synth;
 mod world;
 
 use crate::diag::{ColorChoice, Diagnostic};
@@ -76,6 +77,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Evaluate a program on many seeds or worlds, in parallel.
     Eval(run::EvalArgs),
+    /// Synthesize a program for a task from its rewards alone.
+    Synth(synth::SynthArgs),
     /// Write a task's seeded initial state as a world file.
     World(world::WorldArgs),
     /// Convert a program between ReGuS and the LEAPS Karel DSL token format.
@@ -124,6 +127,7 @@ pub fn main() -> ExitCode {
         Command::Fmt(a) => check::fmt(&ctx, a),
         Command::Run(a) => run::run(&ctx, a),
         Command::Eval(a) => run::eval(&ctx, a),
+        Command::Synth(a) => synth::synth(&ctx, a),
         Command::World(a) => world::world(&ctx, a),
         Command::Convert(a) => convert::convert(&ctx, a),
     };

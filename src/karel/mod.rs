@@ -46,6 +46,7 @@ pub static KAREL: DomainInfo = DomainInfo {
         ("turn_left", "turnLeft()"),
         ("turn_right", "turnRight()"),
     ],
+    inverse_skills: &[("turnLeft", "turnRight"), ("pickUp", "put")],
 };
 
 const FRONT_IS_CLEAR: Id = 0;
@@ -433,6 +434,10 @@ impl Domain for Karel {
 
     fn initial_reward(&self) -> f64 {
         self.initial_score
+    }
+
+    fn agent_position(&self) -> u64 {
+        self.board.hero as u64
     }
 
     fn goal_reward(&self) -> f64 {

@@ -1,0 +1,243 @@
+//! `regusc synth`: synthesize a program for a task from its rewards.
+
+use super::{print_plain, Ctx, Format};
+use crate::diag::Diagnostic;
+use crate::domain::Domain;
+use crate::karel::{Karel, Task, KAREL};
+use crate::session::Session;
+use crate::synth::{self, Config, Synthesis, Vocabulary};
+use rayon::prelude::*;
+use serde_json::json;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Duration;
+
+#[derive(clap::Args, Debug)]
+pub struct SynthArgs {
+    /// The environment.
+    #[arg(long, default_value = "karel")]
+    pub env: String,
+    /// The task to solve.
+    #[arg(long)]
+    pub task: String,
+    /// The first search seed (the search also draws its random choices from it).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// How many seeds a program must solve: SEED, SEED+1000, ... (default 5; 1 for harvester).
+    #[arg(long)]
+    pub seeds: Option<usize>,
+    /// Write the program to this file (default: stdout).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Sketch rollouts at most (per round).
+    #[arg(long, default_value_t = 1000)]
+    pub rollouts: usize,
+    /// Completer pops per sketch (default 500; seeder and doorKey: 600, or 3500 with two loops).
+    #[arg(long)]
+    pub pops: Option<usize>,
+    /// The weight of program size against reward (default 0.04; seeder and doorKey: 0.2).
+    #[arg(long)]
+    pub lambda: Option<f64>,
+    /// At most this many loops in a sketch.
+    #[arg(long, default_value_t = 3)]
+    pub max_loops: usize,
+    /// Wall-clock budget in seconds.
+    #[arg(long, value_name = "SECS")]
+    pub timeout: Option<f64>,
+    /// Held-out seeds a solution is validated on (disjoint from the search seeds).
+    #[arg(long, default_value_t = 1000)]
+    pub holdout: u64,
+    /// Rounds of: validate, add a failing held-out seed to the search seeds, search again.
+    #[arg(long, default_value_t = 3)]
+    pub rounds: usize,
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+}
+
+pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
+    if a.env != "karel" {
+        print_plain(ctx, &crate::session::unknown_env(&a.env));
+        return 2;
+    }
+    let task = match super::run::task_flag(ctx, Some(&a.task)) {
+        Ok(Some(t)) => t,
+        Ok(None) => return 2,
+        Err(code) => return code,
+    };
+    if a.timeout.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0509", "bad timeout")
+                .with_hint("give a positive number of seconds"),
+        );
+        return 2;
+    }
+    // The declarations as the checker sees them.
+    let mut s = Session::with_env("karel");
+    let id = s.add_source("<synth>", "");
+    let Some(decls) = s.compile(id).program.map(|p| p.declarations) else {
+        return 1;
+    };
+    let vocab = Vocabulary::new(&decls, &KAREL);
+    let hard = matches!(task, Task::Seeder | Task::DoorKey);
+    let mut params = synth::complete::Params::default();
+    if hard {
+        params.lambda = 0.2;
+        params.pops = 600;
+        params.pops_multi_loop = 3500;
+    }
+    if let Some(p) = a.pops {
+        params.pops = p;
+        params.pops_multi_loop = p;
+    }
+    if let Some(l) = a.lambda {
+        params.lambda = l;
+    }
+    let cfg = Config {
+        seed: a.seed,
+        seeds: a
+            .seeds
+            .unwrap_or(if task == Task::Harvester { 1 } else { 5 }),
+        rollouts: a.rollouts,
+        max_loops: a.max_loops,
+        params,
+        timeout: a.timeout.map(Duration::from_secs_f64),
+        holdout: a.holdout,
+        holdout_start: 100_000,
+        rounds: a.rounds,
+    };
+    let make = |seed: u64| {
+        let mut k = Karel::new(task);
+        k.reset_seed(seed);
+        k
+    };
+    let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
+        let mut s = Session::with_env("karel");
+        let id = s.add_source("<synthesized>", source);
+        let Some(program) = s.compile(id).program else {
+            return seeds.map(|_| f64::NEG_INFINITY).collect();
+        };
+        seeds
+            .into_par_iter()
+            .map_init(
+                || Karel::new(task),
+                |k, seed| {
+                    k.reset_seed(seed);
+                    crate::eval::run(&program, k, crate::eval::Limits::default()).reward
+                },
+            )
+            .collect()
+    };
+    let show = std::io::stderr().is_terminal() && a.format == Format::Human;
+    let mut progress = |p: &synth::Progress| {
+        if show {
+            err!(
+                "\r  rollouts {:>4}  best {:.3}  programs {:>8}  env steps {:>10}  {:>6.1} s ",
+                p.rollouts,
+                p.best,
+                p.counters.programs,
+                p.counters.env_steps,
+                p.elapsed.as_secs_f64()
+            );
+        }
+    };
+    let result = synth::synthesize(&vocab, &KAREL, &make, &validate, &cfg, &mut progress);
+    if show {
+        errln!();
+    }
+    let text = program_text(&a, task, &result);
+    if let Some(path) = &a.out {
+        if let Err(e) = std::fs::write(path, &text) {
+            print_plain(
+                ctx,
+                &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", path.display())),
+            );
+            return 1;
+        }
+    }
+    match a.format {
+        Format::Json => {
+            let v = json!({
+                "task": task.name(),
+                "found": result.source.is_some(),
+                "program": text,
+                "search_seeds": result.search_seeds,
+                "search_reward": result.search_reward,
+                "holdout": result.validation.as_ref().map(|v| json!({
+                    "seeds": format!("{}..{}", v.seeds.start, v.seeds.end),
+                    "mean_reward": v.mean_reward,
+                    "success_rate": v.success_rate,
+                })),
+                "wall_seconds": result.elapsed.as_secs_f64(),
+                "programs_evaluated": result.counters.programs,
+                "environment_steps": result.counters.env_steps,
+                "rollouts": result.rollouts,
+                "rounds": result.rounds,
+                "timed_out": result.timed_out,
+            });
+            outln!("{v}");
+        }
+        Format::Human => {
+            if a.out.is_none() {
+                out!("{text}");
+            } else {
+                errln!(
+                    "wrote {}",
+                    a.out
+                        .as_ref()
+                        .map(|p| p.display().to_string())
+                        .unwrap_or_default()
+                );
+            }
+        }
+    }
+    u8::from(result.source.is_none())
+}
+
+/// The program with a header that says how it was found and how well it does.
+fn program_text(a: &SynthArgs, task: Task, r: &Synthesis) -> String {
+    let seeds = r
+        .search_seeds
+        .iter()
+        .map(u64::to_string)
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut header = vec![format!(
+        "// Synthesized by `regusc synth --env karel --task {} --seed {}`.",
+        task.name(),
+        a.seed
+    )];
+    match (&r.source, &r.validation) {
+        (Some(_), Some(v)) => {
+            header.push(format!("// Reward 1 on the search seeds {seeds}."));
+            header.push(format!(
+                "// Held-out seeds {}..{}: success {:.1}%, mean reward {:.3}.",
+                v.seeds.start,
+                v.seeds.end,
+                v.success_rate * 100.0,
+                v.mean_reward
+            ));
+        }
+        _ => header.push(format!(
+            "// PARTIAL: no program reached the goal on the search seeds {seeds}{}; the best mean reward was {:.3}.",
+            if r.timed_out { " before the timeout" } else { " within the budget" },
+            r.search_reward
+        )),
+    }
+    header.push(format!(
+        "// {} rollouts in {} round(s), {} programs evaluated, {} environment steps, {:.2} s.",
+        r.rollouts,
+        r.rounds,
+        r.counters.programs,
+        r.counters.env_steps,
+        r.elapsed.as_secs_f64()
+    ));
+    let body = r
+        .source
+        .as_ref()
+        .or(r.best_source.as_ref())
+        .cloned()
+        .unwrap_or_default();
+    let text = format!("{}\n{body}", header.join("\n"));
+    crate::fmt::format_source(&text).unwrap_or(text)
+}

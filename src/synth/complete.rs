@@ -1,0 +1,490 @@
+//! The sketch completer (paper Algorithm 2, ReGuS_Prog): best-first search over partial programs that
+//! fill a loop sketch's holes, ranked by mean reward over the search seeds and structural cost, with
+//! conditionals synthesized on demand where a skill call meets a state its precondition does not admit
+//! (ACTION-LAZYBRANCH, IF-ERASE, IF-MERGE of Fig. 10).
+
+use super::exec::{self, Stop, Table};
+use super::prog::{self, Abs, HoleKind, Lit, Path, Stmt};
+use crate::domain::{Domain, Termination};
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::time::Instant;
+
+/// The completer's knobs (the artifact's defaults in [`Params::default`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Params {
+    /// λ: the weight of the structural cost (skill calls) against the mean reward.
+    pub lambda: f64,
+    /// Candidates with more skill calls are not queued.
+    pub max_actions: usize,
+    /// Pops of the queue per sketch with one loop.
+    pub pops: usize,
+    /// Pops of the queue per sketch with two or more loops.
+    pub pops_multi_loop: usize,
+}
+
+impl Default for Params {
+    fn default() -> Params {
+        Params {
+            lambda: 0.04,
+            max_actions: 20,
+            pops: 500,
+            pops_multi_loop: 500,
+        }
+    }
+}
+
+/// The environments of the search: one initial state per search seed.
+pub struct Env<'a, D> {
+    pub starts: &'a [D],
+    pub table: &'a Table<'a>,
+    pub goal: f64,
+    /// Pairs of action indices that undo each other (`turnLeft`/`turnRight`, `pickUp`/`put`).
+    pub inverse: &'a [(u16, u16)],
+}
+
+/// Counters over a whole synthesis.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Counters {
+    /// Candidate programs executed (each on every search seed it needed).
+    pub programs: u64,
+    /// Skills applied in the environment, over all runs.
+    pub env_steps: u64,
+}
+
+/// What completing one sketch gave.
+pub struct Completion {
+    /// A program that reaches the goal on every search seed.
+    pub solution: Option<Vec<Stmt>>,
+    /// The best mean reward of any candidate seen, and that candidate.
+    pub best: f64,
+    pub best_program: Option<Vec<Stmt>>,
+}
+
+struct Cand {
+    prog: Vec<Stmt>,
+    search: usize,
+    stop: Stop,
+    priority: f64,
+    order: u64,
+}
+
+impl PartialEq for Cand {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Cand {}
+impl PartialOrd for Cand {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Cand {
+    /// A max-heap pops the lowest priority first, ties by insertion order.
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .priority
+            .total_cmp(&self.priority)
+            .then(other.order.cmp(&self.order))
+    }
+}
+
+enum Verdict {
+    Fail,
+    Queue {
+        prog: Vec<Stmt>,
+        search: usize,
+        stop: Stop,
+        mean: f64,
+    },
+    Success {
+        prog: Vec<Stmt>,
+        mean: f64,
+    },
+}
+
+struct Search<'e, 'a, D> {
+    env: &'e Env<'a, D>,
+    params: Params,
+    counters: &'e mut Counters,
+    queue: BinaryHeap<Cand>,
+    order: u64,
+    best: f64,
+    best_program: Option<Vec<Stmt>>,
+}
+
+/// Complete `sketch` (statements with `Hole(Block)` holes). Deterministic given `rng`'s state.
+pub fn complete<D: Domain + Clone>(
+    sketch: Vec<Stmt>,
+    env: &Env<'_, D>,
+    params: Params,
+    rng: &mut ChaCha8Rng,
+    counters: &mut Counters,
+    deadline: Option<Instant>,
+) -> Completion {
+    let mut s = Search {
+        env,
+        params,
+        counters,
+        queue: BinaryHeap::new(),
+        order: 0,
+        best: f64::NEG_INFINITY,
+        best_program: None,
+    };
+    let budget = if count_loops(&sketch) >= 2 {
+        params.pops_multi_loop
+    } else {
+        params.pops
+    };
+    if let Some(found) = s.consider(sketch, 0) {
+        return s.done(Some(found));
+    }
+    for _ in 0..budget {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            break;
+        }
+        let Some(c) = s.queue.pop() else { break };
+        let children = s.expand(c, rng);
+        for (prog, search) in children {
+            if let Some(found) = s.consider(prog, search) {
+                return s.done(Some(found));
+            }
+        }
+    }
+    s.done(None)
+}
+
+fn count_loops(block: &[Stmt]) -> usize {
+    block
+        .iter()
+        .map(|s| match s {
+            Stmt::While { body, .. } => 1 + count_loops(body),
+            Stmt::If {
+                then, otherwise, ..
+            } => count_loops(then) + count_loops(otherwise),
+            _ => 0,
+        })
+        .sum()
+}
+
+impl<D: Domain + Clone> Search<'_, '_, D> {
+    fn done(self, solution: Option<Vec<Stmt>>) -> Completion {
+        Completion {
+            solution,
+            best: self.best.max(0.0),
+            best_program: self.best_program,
+        }
+    }
+
+    /// Evaluate a new candidate: queue it, drop it, or return it as a solution. A branch that just
+    /// received a skill is merged into the main path first when it can be (IF-MERGE); a loop body
+    /// whose loop has made progress is also tried closed (the artifact's loop-closing rule).
+    fn consider(&mut self, prog: Vec<Stmt>, search: usize) -> Option<Vec<Stmt>> {
+        let mut pending = vec![(prog, search)];
+        while let Some((prog, search)) = pending.pop() {
+            match self.evaluate(prog, search) {
+                Verdict::Fail => {}
+                Verdict::Success { prog, mean } => {
+                    self.note_best(&prog, mean);
+                    return Some(prog);
+                }
+                Verdict::Queue {
+                    prog,
+                    search,
+                    stop,
+                    mean,
+                } => {
+                    if let Stop::Hole {
+                        path,
+                        kind: HoleKind::Branch,
+                        ..
+                    } = &stop
+                    {
+                        if let Some(merged) = merge(&prog, path) {
+                            pending.push((merged, search));
+                            continue;
+                        }
+                    }
+                    if let Stop::Hole {
+                        path,
+                        kind: HoleKind::Block,
+                        closes_loop: true,
+                    } = &stop
+                    {
+                        let mut closed = prog.clone();
+                        if let Some((block, i)) = prog::block_at(&mut closed, path) {
+                            if i < block.len() {
+                                block.remove(i);
+                                pending.push((closed, search));
+                            }
+                        }
+                    }
+                    if prog::actions(&prog) <= self.params.max_actions {
+                        self.note_best(&prog, mean);
+                        let priority = -mean + self.params.lambda * prog::actions(&prog) as f64;
+                        self.order += 1;
+                        self.queue.push(Cand {
+                            prog,
+                            search,
+                            stop,
+                            priority,
+                            order: self.order,
+                        });
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    fn note_best(&mut self, prog: &[Stmt], mean: f64) {
+        if mean > self.best {
+            self.best = mean;
+            self.best_program = Some(prog.to_vec());
+        }
+    }
+
+    /// Run a candidate on the search seed (inferring conditions) and on the others (forced), and
+    /// classify it as the artifact does.
+    fn evaluate(&mut self, mut prog: Vec<Stmt>, mut search: usize) -> Verdict {
+        self.counters.programs += 1;
+        let n = self.env.starts.len();
+        let goal = self.env.goal - 1e-9;
+        for _ in 0..=n {
+            let Some(start) = self.env.starts.get(search) else {
+                return Verdict::Fail;
+            };
+            let mut d = start.clone();
+            let run = exec::run(&mut prog, &mut d, self.env.table, true);
+            self.counters.env_steps += run.skills;
+            let reached = match &run.stop {
+                Stop::Done(Termination::Failure) => return Verdict::Fail,
+                Stop::Done(_) if run.reward < goal => return Verdict::Fail,
+                Stop::Done(_) => true,
+                _ => false,
+            };
+            // The other seeds, each on a copy: a breakpoint stops them too, but what they would infer
+            // is discarded (the artifact runs them in separate processes).
+            let mut total = run.reward;
+            let mut below = None;
+            for (i, start) in self.env.starts.iter().enumerate() {
+                if i == search {
+                    continue;
+                }
+                let mut d = start.clone();
+                let mut copy = prog.clone();
+                let r = exec::run(&mut copy, &mut d, self.env.table, true);
+                self.counters.env_steps += r.skills;
+                match r.stop {
+                    Stop::Done(Termination::Failure) => return Verdict::Fail,
+                    Stop::Done(_) if r.reward < goal => return Verdict::Fail,
+                    _ => {}
+                }
+                if r.reward < goal && below.is_none() {
+                    below = Some(i);
+                }
+                total += r.reward;
+            }
+            let mean = total / n as f64;
+            if !reached {
+                return Verdict::Queue {
+                    prog,
+                    search,
+                    stop: run.stop,
+                    mean,
+                };
+            }
+            match below {
+                None => return Verdict::Success { prog, mean },
+                // The goal on this seed: go on searching on one that is still below it.
+                Some(i) => search = i,
+            }
+        }
+        Verdict::Fail
+    }
+
+    /// The children of a popped candidate.
+    fn expand(&mut self, c: Cand, rng: &mut ChaCha8Rng) -> Vec<(Vec<Stmt>, usize)> {
+        match &c.stop {
+            Stop::Hole { path, kind, .. } => self
+                .fill(&c.prog, path, *kind, rng)
+                .into_iter()
+                .map(|p| (p, c.search))
+                .collect(),
+            Stop::Breakpoint { path, state } => self
+                .branch(&c.prog, path, *state, rng)
+                .into_iter()
+                .map(|p| (p, c.search))
+                .collect(),
+            Stop::Done(_) => Vec::new(),
+        }
+    }
+
+    /// The actions in a seeded shuffled order, without the one that undoes `previous`.
+    fn actions(&self, previous: Option<u16>, rng: &mut ChaCha8Rng) -> Vec<u16> {
+        let mut all: Vec<u16> = (0..self.env.table.actions.len() as u16).collect();
+        all.shuffle(rng);
+        if let Some(p) = previous {
+            all.retain(|&a| {
+                !self
+                    .env
+                    .inverse
+                    .iter()
+                    .any(|&(x, y)| (x == p && y == a) || (y == p && x == a))
+            });
+        }
+        all
+    }
+
+    /// Fill the hole at `path`: one child per skill call (`a; ??`), and for a block hole right after a
+    /// loop, the child that closes it.
+    fn fill(
+        &self,
+        prog: &[Stmt],
+        path: &Path,
+        kind: HoleKind,
+        rng: &mut ChaCha8Rng,
+    ) -> Vec<Vec<Stmt>> {
+        let mut base = prog.to_vec();
+        let Some((block, i)) = prog::block_at(&mut base, path) else {
+            return Vec::new();
+        };
+        let previous = i.checked_sub(1).and_then(|p| match block.get(p) {
+            Some(Stmt::Act { action, .. }) => Some(*action),
+            _ => None,
+        });
+        let after_loop = i > 0 && matches!(block.get(i - 1), Some(Stmt::While { .. }));
+        let mut out = Vec::new();
+        for a in self.actions(previous, rng) {
+            let mut child = prog.to_vec();
+            if let Some((block, i)) = prog::block_at(&mut child, path) {
+                block.insert(
+                    i,
+                    Stmt::Act {
+                        action: a,
+                        pre: Abs::BOTTOM,
+                        post: Abs::BOTTOM,
+                    },
+                );
+                out.push(child);
+            }
+        }
+        if kind == HoleKind::Block && after_loop {
+            let mut child = prog.to_vec();
+            if let Some((block, i)) = prog::block_at(&mut child, path) {
+                block.remove(i);
+                out.push(child);
+            }
+        }
+        out
+    }
+
+    /// At a breakpoint: for every literal that holds now but not in the skill call's precondition,
+    /// a branch `if (ℓ) { a; ?? }` before the call, one per skill `a`; and where `a` is the call
+    /// itself, the call with its precondition widened instead (IF-ERASE).
+    fn branch(
+        &self,
+        prog: &[Stmt],
+        path: &Path,
+        state: u64,
+        rng: &mut ChaCha8Rng,
+    ) -> Vec<Vec<Stmt>> {
+        let mut base = prog.to_vec();
+        let Some(Stmt::Act {
+            action: at, pre, ..
+        }) = prog::stmt_at(&mut base, path).cloned()
+        else {
+            return Vec::new();
+        };
+        let n = self.env.table.instances.len();
+        let mut out = Vec::new();
+        // IF-ERASE: the same call in both branches.
+        let mut erased = prog.to_vec();
+        if let Some(Stmt::Act { pre, .. }) = prog::stmt_at(&mut erased, path) {
+            *pre = pre.join(Abs::of_state(state, n));
+            out.push(erased);
+        }
+        let actions = self.actions(None, rng);
+        for inst in 0..n as u16 {
+            let bit = 1u64 << inst;
+            if pre.known & bit == 0 || (pre.value ^ state) & bit == 0 {
+                continue;
+            }
+            let lit = Lit {
+                inst,
+                negated: state & bit == 0,
+            };
+            for &a in &actions {
+                if a == at {
+                    continue;
+                }
+                let mut child = prog.to_vec();
+                if let Some((block, i)) = prog::block_at(&mut child, path) {
+                    block.insert(
+                        i,
+                        Stmt::If {
+                            cond: lit,
+                            then: vec![
+                                Stmt::Act {
+                                    action: a,
+                                    pre: Abs::BOTTOM,
+                                    post: Abs::BOTTOM,
+                                },
+                                Stmt::Hole(HoleKind::Branch),
+                            ],
+                            otherwise: Vec::new(),
+                        },
+                    );
+                    out.push(child);
+                }
+            }
+        }
+        out
+    }
+}
+
+/// IF-MERGE: the branch whose open end is at `hole` ends in a skill call `s`; find the first later call
+/// of the same skill on the main path whose postcondition `s`'s implies. Then the branch closes there:
+/// `if (b) { S1 } else { S2 before the merge point }`, the merged call, the rest.
+fn merge(prog: &[Stmt], hole: &Path) -> Option<Vec<Stmt>> {
+    let (_, if_path) = hole.split_last()?;
+    let mut out = prog.to_vec();
+    let (block, if_index) = prog::block_at(&mut out, if_path)?;
+    let (cond, mut then) = match block.get(if_index)? {
+        Stmt::If {
+            cond,
+            then,
+            otherwise,
+        } if otherwise.is_empty() => (*cond, then.clone()),
+        _ => return None,
+    };
+    if !matches!(then.last(), Some(Stmt::Hole(HoleKind::Branch))) {
+        return None;
+    }
+    then.pop();
+    let (last_action, last_pre, last_post) = match then.last()? {
+        Stmt::Act { action, pre, post } => (*action, *pre, *post),
+        _ => return None,
+    };
+    let rest = &block[if_index + 1..];
+    let j = rest.iter().position(|s| match s {
+        Stmt::Act { action, post, .. } => *action == last_action && last_post.implies(*post),
+        _ => false,
+    })?;
+    then.pop();
+    let mut tail: Vec<Stmt> = block.split_off(if_index + 1);
+    let otherwise: Vec<Stmt> = tail.drain(..j).collect();
+    if let Some(Stmt::Act { pre, .. }) = tail.first_mut() {
+        *pre = pre.join(last_pre);
+    }
+    block[if_index] = Stmt::If {
+        cond,
+        then,
+        otherwise,
+    };
+    block.extend(tail);
+    Some(out)
+}

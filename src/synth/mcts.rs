@@ -1,0 +1,263 @@
+//! The sketch generator (paper Sec. 4.4, ReGuS_Sket): Monte Carlo tree search over loop sketches
+//! `??S ::= while (b) { ??S } ; ??S | ??C`, with the artifact's details: `S → C` only once the top level
+//! holds a loop, unvisited children first (fewest loops, ties at random), otherwise the child of best
+//! `best reward − 0.2·depth + Cp·sqrt(ln N / n)`; rollouts turn the remaining `??S` into holes, are
+//! completed by the completer, and are cached by sketch.
+
+use super::prog::{HoleKind, Lit, Stmt};
+use rand::seq::IndexedRandom;
+use rand_chacha::ChaCha8Rng;
+
+/// A sketch statement.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Sk {
+    While(Lit, Vec<Sk>),
+    /// A nonterminal `??S`, still to be expanded.
+    S,
+    /// A block hole `??C` for the completer.
+    C,
+}
+
+/// Loops in a sketch.
+pub fn loops(s: &[Sk]) -> usize {
+    s.iter()
+        .map(|x| match x {
+            Sk::While(_, b) => 1 + loops(b),
+            _ => 0,
+        })
+        .sum()
+}
+
+/// Whether the sketch still has a nonterminal `??S`.
+pub fn has_s(s: &[Sk]) -> bool {
+    s.iter().any(|x| match x {
+        Sk::S => true,
+        Sk::While(_, b) => has_s(b),
+        Sk::C => false,
+    })
+}
+
+/// Replace the leftmost `S` by `with`; false if there is none.
+fn replace_leftmost(s: &mut Vec<Sk>, with: &[Sk]) -> bool {
+    for i in 0..s.len() {
+        match &mut s[i] {
+            Sk::S => {
+                s.splice(i..=i, with.iter().cloned());
+                return true;
+            }
+            Sk::While(_, body) => {
+                if replace_leftmost(body, with) {
+                    return true;
+                }
+            }
+            Sk::C => {}
+        }
+    }
+    false
+}
+
+/// The sketches one production away: the leftmost `S` becomes `while (ℓ) { S }; S` for every literal
+/// (while fewer than `max_loops` loops), or `C` once the top level holds a loop.
+pub fn children(s: &[Sk], literals: &[Lit], max_loops: usize) -> Vec<Vec<Sk>> {
+    let mut out = Vec::new();
+    if !has_s(s) {
+        return out;
+    }
+    if loops(s) < max_loops {
+        for &l in literals {
+            let mut c = s.to_vec();
+            replace_leftmost(&mut c, &[Sk::While(l, vec![Sk::S]), Sk::S]);
+            out.push(c);
+        }
+    }
+    if s.iter().any(|x| matches!(x, Sk::While(..))) {
+        let mut c = s.to_vec();
+        replace_leftmost(&mut c, &[Sk::C]);
+        out.push(c);
+    }
+    out
+}
+
+/// What a rollout of the sketch completes: every `S` taken as `C` (rollouts are cached by it).
+pub fn rollout_key(s: &[Sk]) -> Vec<Sk> {
+    s.iter()
+        .map(|x| match x {
+            Sk::While(l, b) => Sk::While(*l, rollout_key(b)),
+            Sk::S | Sk::C => Sk::C,
+        })
+        .collect()
+}
+
+/// The rollout's terminal sketch, as a partial program: every `S` and `C` becomes a block hole.
+pub fn to_program(s: &[Sk]) -> Vec<Stmt> {
+    let mut out = Vec::new();
+    for x in s {
+        match x {
+            Sk::While(l, body) => out.push(Stmt::While {
+                cond: *l,
+                body: to_program(body),
+            }),
+            Sk::S | Sk::C => {
+                // Two holes in a row are one.
+                if !matches!(out.last(), Some(Stmt::Hole(_))) {
+                    out.push(Stmt::Hole(HoleKind::Block));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// One node of the search tree.
+pub struct Node {
+    pub sketch: Vec<Sk>,
+    pub parent: Option<usize>,
+    pub children: Option<Vec<usize>>,
+    pub visits: u32,
+    pub best: f64,
+    pub depth: u32,
+    /// Nothing more to learn below this node.
+    pub exhausted: bool,
+}
+
+/// The tree and its selection rule.
+pub struct Tree {
+    pub nodes: Vec<Node>,
+    pub literals: Vec<Lit>,
+    pub max_loops: usize,
+    /// Weight of the depth in the score (the artifact's `cost_ratio`).
+    pub depth_weight: f64,
+    /// The exploration constant Cp.
+    pub cp: f64,
+}
+
+impl Tree {
+    pub fn new(literals: Vec<Lit>, max_loops: usize) -> Tree {
+        Tree {
+            nodes: vec![Node {
+                sketch: vec![Sk::S],
+                parent: None,
+                children: None,
+                visits: 0,
+                best: 0.0,
+                depth: 0,
+                exhausted: false,
+            }],
+            literals,
+            max_loops,
+            depth_weight: 0.2,
+            cp: 0.2,
+        }
+    }
+
+    fn ensure_children(&mut self, n: usize) {
+        if self.nodes[n].children.is_some() {
+            return;
+        }
+        let kids = children(&self.nodes[n].sketch, &self.literals, self.max_loops);
+        let depth = self.nodes[n].depth + 1;
+        let mut ids = Vec::with_capacity(kids.len());
+        for sketch in kids {
+            ids.push(self.nodes.len());
+            self.nodes.push(Node {
+                sketch,
+                parent: Some(n),
+                children: None,
+                visits: 0,
+                best: 0.0,
+                depth,
+                exhausted: false,
+            });
+        }
+        if ids.is_empty() {
+            self.nodes[n].exhausted = true;
+        }
+        self.nodes[n].children = Some(ids);
+    }
+
+    /// Walk down from the root to the node to roll out next; `None` when the tree is exhausted.
+    pub fn select(&mut self, rng: &mut ChaCha8Rng) -> Option<usize> {
+        let mut n = 0;
+        loop {
+            if self.nodes[n].exhausted {
+                return None;
+            }
+            if !has_s(&self.nodes[n].sketch) {
+                // A terminal sketch: its rollout is final.
+                return Some(n);
+            }
+            self.ensure_children(n);
+            let kids: Vec<usize> = self.nodes[n]
+                .children
+                .clone()
+                .unwrap_or_default()
+                .into_iter()
+                .filter(|&k| !self.nodes[k].exhausted)
+                .collect();
+            if kids.is_empty() {
+                self.mark_exhausted(n);
+                return if self.nodes[0].exhausted {
+                    None
+                } else {
+                    self.select(rng)
+                };
+            }
+            let unvisited: Vec<usize> = kids
+                .iter()
+                .copied()
+                .filter(|&k| self.nodes[k].visits == 0)
+                .collect();
+            if !unvisited.is_empty() {
+                let fewest = unvisited
+                    .iter()
+                    .map(|&k| loops(&self.nodes[k].sketch))
+                    .min()
+                    .unwrap_or(0);
+                let cheapest: Vec<usize> = unvisited
+                    .into_iter()
+                    .filter(|&k| loops(&self.nodes[k].sketch) == fewest)
+                    .collect();
+                return cheapest.choose(rng).copied();
+            }
+            let parent_visits = f64::from(self.nodes[n].visits.max(1));
+            let score = |k: usize| {
+                let c = &self.nodes[k];
+                c.best - self.depth_weight * f64::from(c.depth)
+                    + self.cp * (parent_visits.ln() / f64::from(c.visits.max(1))).sqrt()
+            };
+            n = kids
+                .iter()
+                .copied()
+                .max_by(|&a, &b| score(a).total_cmp(&score(b)).then(b.cmp(&a)))
+                .unwrap_or(kids[0]);
+        }
+    }
+
+    /// Record a rollout's reward at `n` and every ancestor.
+    pub fn backpropagate(&mut self, n: usize, reward: f64) {
+        let mut cur = Some(n);
+        while let Some(i) = cur {
+            let node = &mut self.nodes[i];
+            node.visits += 1;
+            node.best = node.best.max(reward);
+            cur = node.parent;
+        }
+    }
+
+    /// A terminal sketch has been rolled out: nothing more to learn there.
+    pub fn mark_exhausted(&mut self, n: usize) {
+        self.nodes[n].exhausted = true;
+        let mut cur = self.nodes[n].parent;
+        while let Some(p) = cur {
+            let all = self.nodes[p]
+                .children
+                .as_ref()
+                .is_some_and(|c| c.iter().all(|&k| self.nodes[k].exhausted));
+            if !all {
+                break;
+            }
+            self.nodes[p].exhausted = true;
+            cur = self.nodes[p].parent;
+        }
+    }
+}

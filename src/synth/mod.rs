@@ -1,0 +1,343 @@
+//! Reward-guided synthesis (paper Sec. 4): a Monte Carlo tree search over loop sketches whose
+//! rollouts are completed by the reward-guided completer.
+
+pub mod complete;
+pub mod exec;
+pub mod mcts;
+pub mod prog;
+
+use crate::domain::{Domain, DomainInfo, Id};
+use crate::ir::{Args, Declarations};
+use complete::{Completion, Counters, Env, Params};
+use exec::Table;
+use mcts::{Sk, Tree};
+use prog::{Action, Lit, Names, Stmt};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::collections::HashMap;
+use std::time::{Duration, Instant};
+
+/// How to search.
+#[derive(Clone, Debug)]
+pub struct Config {
+    /// The first search seed; every random choice of the search flows from it too.
+    pub seed: u64,
+    /// How many seeds a program must solve: `seed`, `seed + 1000`, ... (the artifact's five).
+    pub seeds: usize,
+    /// Sketch rollouts (completer runs) at most, per round.
+    pub rollouts: usize,
+    /// At most this many loops in a sketch.
+    pub max_loops: usize,
+    pub params: Params,
+    /// Wall-clock budget of the whole synthesis.
+    pub timeout: Option<Duration>,
+    /// Held-out seeds `holdout_start..holdout_start + holdout` a solution is validated on.
+    pub holdout: u64,
+    pub holdout_start: u64,
+    /// Rounds of "validate, add a failing held-out seed to the search seeds, search again".
+    pub rounds: usize,
+}
+
+impl Default for Config {
+    fn default() -> Config {
+        Config {
+            seed: 0,
+            seeds: 5,
+            rollouts: 1000,
+            max_loops: 3,
+            params: Params::default(),
+            timeout: None,
+            holdout: 1000,
+            holdout_start: 100_000,
+            rounds: 3,
+        }
+    }
+}
+
+/// Figures of the validation on held-out seeds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Validation {
+    pub seeds: std::ops::Range<u64>,
+    pub mean_reward: f64,
+    pub success_rate: f64,
+    pub first_failure: Option<u64>,
+}
+
+/// What a synthesis found and what it cost.
+#[derive(Clone, Debug)]
+pub struct Synthesis {
+    /// A program reaching the goal on every search seed, as annotated ReGuS (canonical layout).
+    pub source: Option<String>,
+    /// The same, or else the best partial program seen, without holes and annotations, for the
+    /// record.
+    pub best_source: Option<String>,
+    pub search_seeds: Vec<u64>,
+    /// Mean reward of the program on the search seeds (the best one seen when nothing was found).
+    pub search_reward: f64,
+    pub validation: Option<Validation>,
+    pub rollouts: usize,
+    pub rounds: usize,
+    pub counters: Counters,
+    pub elapsed: Duration,
+    /// True when the time budget ran out.
+    pub timed_out: bool,
+}
+
+/// What the progress callback sees after every rollout.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    pub rollouts: usize,
+    pub best: f64,
+    pub counters: Counters,
+    pub elapsed: Duration,
+}
+
+/// The predicate instances and actions of a domain, as the synthesizer enumerates them.
+pub struct Vocabulary {
+    pub instances: Vec<(Id, Args)>,
+    pub instance_names: Vec<String>,
+    pub actions: Vec<Action>,
+    pub inverse: Vec<(u16, u16)>,
+}
+
+impl Vocabulary {
+    pub fn new(decls: &Declarations, info: &DomainInfo) -> Vocabulary {
+        let mut instances = Vec::new();
+        let mut instance_names = Vec::new();
+        for (host, args, text) in decls.instances(&decls.predicates).into_iter().take(64) {
+            let a: Vec<crate::ir::Arg> = args.iter().map(|&o| crate::ir::Arg::object(o)).collect();
+            instances.push((host, Args::new(&a)));
+            instance_names.push(text);
+        }
+        let mut actions = Vec::new();
+        for (host, args, text) in decls.instances(&decls.skills) {
+            let name = decls
+                .skills
+                .iter()
+                .find(|d| d.host == host)
+                .map_or_else(String::new, |d| d.name.clone());
+            let a: Vec<crate::ir::Arg> = args.iter().map(|&o| crate::ir::Arg::object(o)).collect();
+            actions.push(Action {
+                skill: host,
+                args: Args::new(&a),
+                text,
+                name,
+            });
+        }
+        let mut inverse = Vec::new();
+        for (x, y) in info.inverse_skills {
+            for (i, a) in actions.iter().enumerate() {
+                for (j, b) in actions.iter().enumerate() {
+                    if a.name == *x && b.name == *y {
+                        inverse.push((i as u16, j as u16));
+                    }
+                }
+            }
+        }
+        Vocabulary {
+            instances,
+            instance_names,
+            actions,
+            inverse,
+        }
+    }
+
+    pub fn literals(&self) -> Vec<Lit> {
+        (0..self.instances.len() as u16)
+            .flat_map(|inst| {
+                [
+                    Lit {
+                        inst,
+                        negated: false,
+                    },
+                    Lit {
+                        inst,
+                        negated: true,
+                    },
+                ]
+            })
+            .collect()
+    }
+
+    fn names(&self) -> Names<'_> {
+        Names {
+            instances: &self.instance_names,
+            actions: &self.actions,
+        }
+    }
+}
+
+/// Synthesize a program for the environment `make(seed)` builds (reset on that seed).
+/// `validate(source, seeds)` runs a candidate solution, as ReGuS source, on held-out seeds and returns
+/// its rewards (the caller compiles it with the real checker and interpreter). `progress` is called
+/// after every rollout.
+pub fn synthesize<D: Domain + Clone>(
+    vocab: &Vocabulary,
+    info: &DomainInfo,
+    make: &dyn Fn(u64) -> D,
+    validate: &dyn Fn(&str, std::ops::Range<u64>) -> Vec<f64>,
+    cfg: &Config,
+    progress: &mut dyn FnMut(&Progress),
+) -> Synthesis {
+    let started = Instant::now();
+    let deadline = cfg.timeout.map(|t| started + t);
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+    let table = Table {
+        instances: &vocab.instances,
+        actions: &vocab.actions,
+    };
+    let mut search_seeds: Vec<u64> = (0..cfg.seeds.max(1) as u64)
+        .map(|k| cfg.seed + 1000 * k)
+        .collect();
+    let mut counters = Counters::default();
+    let mut result = Synthesis {
+        source: None,
+        best_source: None,
+        search_seeds: search_seeds.clone(),
+        search_reward: 0.0,
+        validation: None,
+        rollouts: 0,
+        rounds: 0,
+        counters,
+        elapsed: Duration::ZERO,
+        timed_out: false,
+    };
+    let names = vocab.names();
+    for round in 0..cfg.rounds.max(1) {
+        result.rounds = round + 1;
+        let starts: Vec<D> = search_seeds.iter().map(|&s| make(s)).collect();
+        let goal = starts.first().map_or(1.0, Domain::goal_reward);
+        let env = Env {
+            starts: &starts,
+            table: &table,
+            goal,
+            inverse: &vocab.inverse,
+        };
+        let (found, best, best_program, rollouts) = search(
+            &env,
+            vocab,
+            cfg,
+            &mut rng,
+            &mut counters,
+            deadline,
+            started,
+            progress,
+        );
+        result.rollouts += rollouts;
+        result.search_seeds = search_seeds.clone();
+        result.counters = counters;
+        result.search_reward = best;
+        if let Some(p) = found.as_ref().or(best_program.as_ref()) {
+            let mut p = p.clone();
+            prog::strip_holes(&mut p);
+            result.best_source = Some(render(&names, &p, info, false));
+        }
+        let Some(mut program) = found else {
+            result.timed_out = deadline.is_some_and(|d| Instant::now() >= d);
+            break;
+        };
+        prog::strip_holes(&mut program);
+        let source = render(&names, &program, info, true);
+        let seeds = cfg.holdout_start..cfg.holdout_start + cfg.holdout;
+        let rewards = validate(&source, seeds.clone());
+        let n = rewards.len().max(1) as f64;
+        let failures: Vec<u64> = seeds
+            .clone()
+            .zip(&rewards)
+            .filter(|(_, r)| **r < goal - 1e-9)
+            .map(|(s, _)| s)
+            .collect();
+        let validation = Validation {
+            seeds,
+            mean_reward: rewards.iter().sum::<f64>() / n,
+            success_rate: 1.0 - failures.len() as f64 / n,
+            first_failure: failures.first().copied(),
+        };
+        result.source = Some(source);
+        result.validation = Some(validation.clone());
+        match validation.first_failure {
+            Some(seed) if round + 1 < cfg.rounds && deadline.is_none_or(|d| Instant::now() < d) => {
+                // Search again with the failing state among the search seeds.
+                search_seeds.push(seed);
+            }
+            _ => break,
+        }
+    }
+    result.elapsed = started.elapsed();
+    result
+}
+
+/// One round of tree search: (solution, best reward, best program, rollouts).
+#[allow(clippy::too_many_arguments)]
+fn search<D: Domain + Clone>(
+    env: &Env<'_, D>,
+    vocab: &Vocabulary,
+    cfg: &Config,
+    rng: &mut ChaCha8Rng,
+    counters: &mut Counters,
+    deadline: Option<Instant>,
+    started: Instant,
+    progress: &mut dyn FnMut(&Progress),
+) -> (Option<Vec<Stmt>>, f64, Option<Vec<Stmt>>, usize) {
+    let mut tree = Tree::new(vocab.literals(), cfg.max_loops);
+    let mut cache: HashMap<Vec<Sk>, f64> = HashMap::new();
+    let mut rollouts = 0;
+    let mut best = 0.0f64;
+    let mut best_program = None;
+    let mut guard = 0;
+    while rollouts < cfg.rollouts && guard < cfg.rollouts * 20 + 100 {
+        guard += 1;
+        if deadline.is_some_and(|d| Instant::now() >= d) {
+            break;
+        }
+        let Some(n) = tree.select(rng) else { break };
+        let sketch: Vec<Sk> = tree.nodes[n].sketch.clone();
+        let key = mcts::rollout_key(&sketch);
+        let program = mcts::to_program(&sketch);
+        let reward = match cache.get(&key) {
+            Some(r) => *r,
+            None => {
+                rollouts += 1;
+                let Completion {
+                    solution,
+                    best: b,
+                    best_program: bp,
+                } = complete::complete(program.clone(), env, cfg.params, rng, counters, deadline);
+                if b > best || best_program.is_none() {
+                    best = best.max(b);
+                    best_program = bp.or(best_program);
+                }
+                if let Some(s) = solution {
+                    progress(&Progress {
+                        rollouts,
+                        best: 1.0,
+                        counters: *counters,
+                        elapsed: started.elapsed(),
+                    });
+                    return (Some(s), 1.0, best_program, rollouts);
+                }
+                cache.insert(key, b);
+                progress(&Progress {
+                    rollouts,
+                    best,
+                    counters: *counters,
+                    elapsed: started.elapsed(),
+                });
+                b
+            }
+        };
+        tree.backpropagate(n, reward);
+        if !mcts::has_s(&sketch) {
+            // A terminal sketch: rolling it out again would teach nothing.
+            tree.mark_exhausted(n);
+        }
+    }
+    (None, best, best_program, rollouts)
+}
+
+/// A program as canonical ReGuS: a header, the domain import, the statements (annotated on request).
+fn render(names: &Names<'_>, program: &[Stmt], info: &DomainInfo, annotate: bool) -> String {
+    let body = names.source(program, annotate);
+    let text = format!("import {};\n\n{body}", info.name);
+    crate::fmt::format_source(&text).unwrap_or(text)
+}

@@ -1,0 +1,314 @@
+//! Partial programs as the synthesizer builds them: skill calls carrying their inferred pre- and
+//! postconditions, loops, branches and holes; the abstract domain of conjunctions of predicate
+//! literals; and the printing of a finished program as annotated ReGuS.
+
+use crate::domain::Id;
+use crate::ir::Args;
+
+/// A conjunction of predicate literals over at most 64 predicate instances, or `false` (⊥, the
+/// condition of a statement that never ran). `known` has a bit per literal present, `value` its sign.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Abs {
+    pub bottom: bool,
+    pub known: u64,
+    pub value: u64,
+}
+
+impl Abs {
+    pub const BOTTOM: Abs = Abs {
+        bottom: true,
+        known: 0,
+        value: 0,
+    };
+
+    /// α(σ): every instance, with its truth value in `state` (a bit per instance).
+    pub fn of_state(state: u64, n: usize) -> Abs {
+        let all = if n >= 64 { u64::MAX } else { (1u64 << n) - 1 };
+        Abs {
+            bottom: false,
+            known: all,
+            value: state & all,
+        }
+    }
+
+    /// The join: the literals on which both agree (⊥ is the unit).
+    pub fn join(self, other: Abs) -> Abs {
+        if self.bottom {
+            return other;
+        }
+        if other.bottom {
+            return self;
+        }
+        let known = self.known & other.known & !(self.value ^ other.value);
+        Abs {
+            bottom: false,
+            known,
+            value: self.value & known,
+        }
+    }
+
+    /// Does the state (a bit per instance) satisfy this condition? ⊥ admits no state.
+    pub fn admits(self, state: u64) -> bool {
+        !self.bottom && (state ^ self.value) & self.known == 0
+    }
+
+    /// `self ⇒ other`: every literal of `other` is in `self` (⊥ implies everything).
+    pub fn implies(self, other: Abs) -> bool {
+        if self.bottom {
+            return true;
+        }
+        if other.bottom {
+            return false;
+        }
+        other.known & !self.known == 0 && (self.value ^ other.value) & other.known == 0
+    }
+}
+
+/// A literal: predicate instance `inst`, negated or not.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Lit {
+    pub inst: u16,
+    pub negated: bool,
+}
+
+impl Lit {
+    pub fn holds(self, state: u64) -> bool {
+        ((state >> self.inst) & 1 == 1) != self.negated
+    }
+}
+
+/// What a hole will become.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum HoleKind {
+    /// A block hole `??C` of the sketch.
+    Block,
+    /// The open end of a branch inserted at a breakpoint: it closes by merging (IF-MERGE).
+    Branch,
+}
+
+/// A statement of a partial program.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stmt {
+    /// A skill applied to objects (an index into the completer's action table), with its inferred
+    /// precondition and postcondition.
+    Act {
+        action: u16,
+        pre: Abs,
+        post: Abs,
+    },
+    While {
+        cond: Lit,
+        body: Vec<Stmt>,
+    },
+    If {
+        cond: Lit,
+        then: Vec<Stmt>,
+        otherwise: Vec<Stmt>,
+    },
+    Hole(HoleKind),
+}
+
+/// One application of a skill to objects: what `Act::action` indexes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Action {
+    pub skill: Id,
+    pub args: Args,
+    /// As written in ReGuS: `pickUp(marker)`.
+    pub text: String,
+    /// The skill's name, for the "do not undo the previous action" rule.
+    pub name: String,
+}
+
+/// The number of skill calls (the structural cost; control structures cost nothing).
+pub fn actions(block: &[Stmt]) -> usize {
+    block
+        .iter()
+        .map(|s| match s {
+            Stmt::Act { .. } => 1,
+            Stmt::While { body, .. } => actions(body),
+            Stmt::If {
+                then, otherwise, ..
+            } => actions(then) + actions(otherwise),
+            Stmt::Hole(_) => 0,
+        })
+        .sum()
+}
+
+/// A path to a statement: for every enclosing compound statement, its index in its block and which
+/// of its blocks (0: the loop body or the `then` branch, 1: the `else` branch); then the index in the
+/// innermost block.
+pub type Path = Vec<(u16, u8)>;
+
+/// The block a path leads into (all but its last step), and the index there.
+pub fn block_at<'a>(
+    prog: &'a mut Vec<Stmt>,
+    path: &[(u16, u8)],
+) -> Option<(&'a mut Vec<Stmt>, usize)> {
+    let (&(last, _), outer) = path.split_last()?;
+    let mut block = prog;
+    for &(i, which) in outer {
+        block = match block.get_mut(i as usize)? {
+            Stmt::While { body, .. } => body,
+            Stmt::If {
+                then, otherwise, ..
+            } => {
+                if which == 0 {
+                    then
+                } else {
+                    otherwise
+                }
+            }
+            _ => return None,
+        };
+    }
+    Some((block, last as usize))
+}
+
+/// The statement a path leads to.
+pub fn stmt_at<'a>(prog: &'a mut Vec<Stmt>, path: &[(u16, u8)]) -> Option<&'a mut Stmt> {
+    let (block, i) = block_at(prog, path)?;
+    block.get_mut(i)
+}
+
+/// Remove every hole (a finished program's holes were never reached).
+pub fn strip_holes(block: &mut Vec<Stmt>) {
+    block.retain(|s| !matches!(s, Stmt::Hole(_)));
+    for s in block.iter_mut() {
+        match s {
+            Stmt::While { body, .. } => strip_holes(body),
+            Stmt::If {
+                then, otherwise, ..
+            } => {
+                strip_holes(then);
+                strip_holes(otherwise);
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Printing context: names of the predicate instances and actions.
+pub struct Names<'a> {
+    pub instances: &'a [String],
+    pub actions: &'a [Action],
+}
+
+impl Names<'_> {
+    fn lit(&self, l: Lit) -> String {
+        let name = self
+            .instances
+            .get(l.inst as usize)
+            .map_or("?", String::as_str);
+        if l.negated {
+            format!("not {name}")
+        } else {
+            name.to_string()
+        }
+    }
+
+    /// A condition as ReGuS text: `true`, `false`, or literals joined by `and`.
+    pub fn abs(&self, a: Abs) -> String {
+        if a.bottom {
+            return "false".into();
+        }
+        let lits: Vec<String> = (0..self.instances.len())
+            .filter(|i| a.known >> i & 1 == 1)
+            .map(|i| {
+                self.lit(Lit {
+                    inst: i as u16,
+                    negated: a.value >> i & 1 == 0,
+                })
+            })
+            .collect();
+        if lits.is_empty() {
+            "true".into()
+        } else {
+            lits.join(" and ")
+        }
+    }
+
+    /// The program as ReGuS source (not yet formatted); with `annotate`, every skill call carries its
+    /// `@pre`/`@post`.
+    pub fn source(&self, block: &[Stmt], annotate: bool) -> String {
+        let mut out = String::new();
+        self.block(block, annotate, &mut out);
+        out
+    }
+
+    fn block(&self, block: &[Stmt], annotate: bool, out: &mut String) {
+        for s in block {
+            match s {
+                Stmt::Act { action, pre, post } => {
+                    if annotate {
+                        out.push_str(&format!(
+                            "@pre({}) @post({}) ",
+                            self.abs(*pre),
+                            self.abs(*post)
+                        ));
+                    }
+                    let text = self
+                        .actions
+                        .get(*action as usize)
+                        .map_or("?", |a| a.text.as_str());
+                    out.push_str(text);
+                    out.push_str(";\n");
+                }
+                Stmt::While { cond, body } => {
+                    out.push_str(&format!("while ({}) {{\n", self.lit(*cond)));
+                    self.block(body, annotate, out);
+                    out.push_str("}\n");
+                }
+                Stmt::If {
+                    cond,
+                    then,
+                    otherwise,
+                } => {
+                    // `if (c) {} else { S }` reads better as `if (not c) { S }`.
+                    if then.is_empty() && !otherwise.is_empty() {
+                        let flipped = Lit {
+                            negated: !cond.negated,
+                            ..*cond
+                        };
+                        out.push_str(&format!("if ({}) {{\n", self.lit(flipped)));
+                        self.block(otherwise, annotate, out);
+                        out.push_str("}\n");
+                        continue;
+                    }
+                    out.push_str(&format!("if ({}) {{\n", self.lit(*cond)));
+                    self.block(then, annotate, out);
+                    if otherwise.is_empty() {
+                        out.push_str("}\n");
+                    } else {
+                        out.push_str("} else {\n");
+                        self.block(otherwise, annotate, out);
+                        out.push_str("}\n");
+                    }
+                }
+                Stmt::Hole(_) => out.push_str("??\n"),
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_abstract_domain() {
+        let a = Abs::of_state(0b1011, 4);
+        let b = Abs::of_state(0b0011, 4);
+        let j = a.join(b);
+        assert_eq!((j.known, j.value), (0b0111, 0b0011));
+        assert!(j.admits(0b0011) && j.admits(0b1011) && !j.admits(0b0001));
+        assert!(a.implies(j) && !j.implies(a));
+        assert!(Abs::BOTTOM.implies(a) && !a.implies(Abs::BOTTOM));
+        assert_eq!(Abs::BOTTOM.join(a), a);
+        assert!(!Abs::BOTTOM.admits(0));
+        let l = Lit {
+            inst: 3,
+            negated: true,
+        };
+        assert!(l.holds(0b0011) && !l.holds(0b1000));
+    }
+}
