@@ -488,3 +488,80 @@ fn merge(prog: &[Stmt], hole: &Path) -> Option<Vec<Stmt>> {
     block.extend(tail);
     Some(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn act(action: u16, post: Abs) -> Stmt {
+        Stmt::Act {
+            action,
+            pre: Abs::of_state(0b01, 2),
+            post,
+        }
+    }
+
+    const COND: Lit = Lit {
+        inst: 0,
+        negated: true,
+    };
+
+    #[test]
+    fn if_merge_joins_at_the_first_matching_call() {
+        // if (not p0) { put; turnLeft; move {p1}; ?? }  turnRight; move {true}; put
+        let specific = Abs::of_state(0b10, 2);
+        let general = Abs {
+            bottom: false,
+            known: 0,
+            value: 0,
+        };
+        let prog = vec![
+            Stmt::If {
+                cond: COND,
+                then: vec![act(4, specific), act(1, specific), act(0, specific), Stmt::Hole(HoleKind::Branch)],
+                otherwise: vec![],
+            },
+            act(2, general),
+            act(0, general),
+            act(4, general),
+        ];
+        let merged = merge(&prog, &vec![(0, 0), (3, 0)]).expect("a merge point");
+        assert_eq!(
+            merged,
+            vec![
+                Stmt::If {
+                    cond: COND,
+                    then: vec![act(4, specific), act(1, specific)],
+                    otherwise: vec![act(2, general)],
+                },
+                act(0, general),
+                act(4, general),
+            ]
+        );
+    }
+
+    #[test]
+    fn no_merge_without_an_implied_postcondition() {
+        let a = Abs::of_state(0b10, 2);
+        let b = Abs::of_state(0b01, 2);
+        let prog = vec![
+            Stmt::If {
+                cond: COND,
+                then: vec![act(0, a), Stmt::Hole(HoleKind::Branch)],
+                otherwise: vec![],
+            },
+            act(0, b),
+        ];
+        assert_eq!(merge(&prog, &vec![(0, 0), (1, 0)]), None);
+        // Nor when the later call is of another skill.
+        let prog = vec![
+            Stmt::If {
+                cond: COND,
+                then: vec![act(0, a), Stmt::Hole(HoleKind::Branch)],
+                otherwise: vec![],
+            },
+            act(1, a),
+        ];
+        assert_eq!(merge(&prog, &vec![(0, 0), (1, 0)]), None);
+    }
+}

@@ -11,3 +11,4 @@ mod fixtures;
 mod library;
 mod limits;
 mod support;
+mod synth;

@@ -1,0 +1,143 @@
+//! `regusc synth`: the paper's search finds the artifact's programs for the first Karel tasks, the
+//! programs it emits check, run and keep their annotations, and a search is deterministic.
+
+use regusc::domain::Domain;
+use regusc::karel::{Karel, Task, KAREL};
+use regusc::session::Session;
+use regusc::synth::{self, Config, Synthesis, Vocabulary};
+
+fn compile(source: &str) -> regusc::ir::Program {
+    let mut s = Session::with_env("karel");
+    s.options.keep_annotations = true;
+    let id = s.add_source("synthesized.regus", source);
+    let c = s.compile(id);
+    c.program
+        .unwrap_or_else(|| panic!("{source}\n{}", crate::support::render(&s, &c.diagnostics)))
+}
+
+fn run_synth(task: Task, cfg: &Config) -> Synthesis {
+    let mut s = Session::with_env("karel");
+    let id = s.add_source("empty.regus", "");
+    let decls = s.compile(id).program.expect("empty program").declarations;
+    let vocab = Vocabulary::new(&decls, &KAREL);
+    let make = |seed: u64| {
+        let mut k = Karel::new(task);
+        k.reset_seed(seed);
+        k
+    };
+    let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
+        let p = compile(source);
+        seeds
+            .map(|seed| {
+                let mut k = make(seed);
+                regusc::eval::run(&p, &mut k, regusc::eval::Limits::default()).reward
+            })
+            .collect()
+    };
+    synth::synthesize(&vocab, &KAREL, &make, &validate, cfg, &mut |_| {})
+}
+
+fn config() -> Config {
+    Config {
+        holdout: 200,
+        ..Config::default()
+    }
+}
+
+/// The body of a program without its annotations and header.
+fn plain(source: &str) -> String {
+    source
+        .lines()
+        .filter(|l| !l.trim_start().starts_with('@') && !l.starts_with("//"))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn finds_the_artifacts_programs_for_the_first_tasks() {
+    for (task, expected) in [
+        (
+            Task::FourCorners,
+            "while (not rightIsClear()) {\n    if (not frontIsClear()) {\n        put(marker);\n        turnLeft();\n    }\n    move();\n}",
+        ),
+        (
+            Task::TopOff,
+            "while (not rightIsClear()) {\n    if (present(marker)) {\n        put(marker);\n    }\n    move();\n}",
+        ),
+        (
+            Task::StairClimber,
+            "while (not rightIsClear()) {\n    turnLeft();\n    move();\n    turnRight();\n    move();\n}",
+        ),
+    ] {
+        let r = run_synth(task, &config());
+        let source = r.source.clone().unwrap_or_else(|| panic!("{task:?}: nothing found"));
+        assert_eq!(plain(&source), format!("import karel;\n\n{expected}"), "{task:?}");
+        let v = r.validation.expect("validated");
+        assert_eq!(v.success_rate, 1.0, "{task:?}");
+        // The emitted program, annotations and all, runs to the goal on every search seed, and its
+        // annotations hold there: they were inferred from these runs.
+        let p = compile(&source);
+        for &seed in &r.search_seeds {
+            let mut k = Karel::new(task);
+            k.reset_seed(seed);
+            let o = regusc::eval::run(&p, &mut k, regusc::eval::Limits::default());
+            assert_eq!(o.reward, 1.0, "{task:?} seed {seed}");
+        }
+        let last = *r.search_seeds.first().expect("a search seed");
+        let mut k = Karel::new(task);
+        k.reset_seed(last);
+        let o = regusc::eval::run(&p, &mut k, regusc::eval::Limits::default());
+        assert_eq!(o.violation, None, "{task:?}: annotations hold on the search seed");
+        insta::assert_snapshot!(format!("{task:?}"), source);
+    }
+}
+
+#[test]
+fn the_search_is_deterministic() {
+    let cfg = Config {
+        rounds: 3,
+        ..config()
+    };
+    let a = run_synth(Task::Maze, &cfg);
+    let b = run_synth(Task::Maze, &cfg);
+    assert_eq!(a.source, b.source);
+    assert_eq!(a.counters.programs, b.counters.programs);
+    assert_eq!(a.counters.env_steps, b.counters.env_steps);
+    assert_eq!(a.search_seeds, b.search_seeds);
+    // Another seed is another search.
+    let c = run_synth(Task::Maze, &Config { seed: 3, ..cfg });
+    assert_ne!(a.search_seeds, c.search_seeds);
+}
+
+#[test]
+fn held_out_failures_join_the_search_seeds() {
+    // One search seed is not enough for maze: the first program overfits, the validation finds a
+    // failing held-out seed, and the next round searches with it.
+    let cfg = Config {
+        seeds: 1,
+        rounds: 6,
+        ..config()
+    };
+    let r = run_synth(Task::Maze, &cfg);
+    assert!(r.rounds > 1, "{} round(s)", r.rounds);
+    assert!(r.search_seeds.len() > 1);
+    assert!(r.search_seeds[1..].iter().all(|s| (100_000..100_200).contains(s)));
+}
+
+#[test]
+fn an_exhausted_budget_is_reported_as_partial() {
+    let cfg = Config {
+        rollouts: 1,
+        params: regusc::synth::complete::Params {
+            pops: 3,
+            pops_multi_loop: 3,
+            ..Default::default()
+        },
+        ..config()
+    };
+    let r = run_synth(Task::CleanHouse, &cfg);
+    assert!(r.source.is_none());
+    assert!(r.validation.is_none());
+    assert_eq!(r.rollouts, 1);
+    assert!(r.best_source.is_some(), "the best partial program is kept");
+}
