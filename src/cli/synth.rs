@@ -50,6 +50,9 @@ pub struct SynthArgs {
     /// Rounds of: validate, add a failing held-out seed to the search seeds, search again.
     #[arg(long, default_value_t = 3)]
     pub rounds: usize,
+    /// Complete this sketch (a program with `??` holes) instead of searching for one.
+    #[arg(long, value_name = "FILE")]
+    pub sketch: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -79,6 +82,35 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         return 1;
     };
     let vocab = Vocabulary::new(&decls, &KAREL);
+    let sketch = match &a.sketch {
+        None => None,
+        Some(path) => {
+            let mut s = Session::with_env("karel");
+            s.options.sketch = true;
+            let id = match s.add_path(path) {
+                Ok(id) => id,
+                Err(d) => {
+                    print_plain(ctx, &d);
+                    return 1;
+                }
+            };
+            let c = s.compile(id);
+            if !c.diagnostics.is_empty() {
+                err!("{}", s.render(&c.diagnostics, ctx.color));
+            }
+            let Some(p) = c.program else { return 1 };
+            match synth::sketch_from_ir(&p.body, &vocab) {
+                Ok(sk) => Some(sk),
+                Err(span) => {
+                    let d = Diagnostic::error("E0510", "the synthesizer cannot complete this sketch")
+                        .with_label(span, "not a skill call, a hole, or a loop or branch on one literal")
+                        .with_hint("sketches are made of `while`/`if` on `p()` or `not p()`, skill calls and `??` holes");
+                    err!("{}", s.render(&[d], ctx.color));
+                    return 1;
+                }
+            }
+        }
+    };
     let hard = matches!(task, Task::Seeder | Task::DoorKey);
     let mut params = synth::complete::Params::default();
     if hard {
@@ -105,6 +137,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         holdout: a.holdout,
         holdout_start: 100_000,
         rounds: a.rounds,
+        sketch,
     };
     let make = |seed: u64| {
         let mut k = Karel::new(task);

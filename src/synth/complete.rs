@@ -180,8 +180,8 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
     }
 
     /// Evaluate a new candidate: queue it, drop it, or return it as a solution. A branch that just
-    /// received a skill is merged into the main path first when it can be (IF-MERGE); a loop body
-    /// whose loop has made progress is also tried closed (the artifact's loop-closing rule).
+    /// received a skill is merged into the main path when it can be (IF-MERGE); a loop body whose
+    /// loop has moved the agent and would go on is closed (the artifact's loop-closing rule).
     fn consider(&mut self, prog: Vec<Stmt>, search: usize) -> Option<Vec<Stmt>> {
         let mut pending = vec![(prog, search)];
         while let Some((prog, search)) = pending.pop() {
@@ -214,11 +214,13 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
                         closes_loop: true,
                     } = &stop
                     {
+                        // The loop body is done: the loop has moved the agent on and would go on.
                         let mut closed = prog.clone();
                         if let Some((block, i)) = prog::block_at(&mut closed, path) {
                             if i < block.len() {
                                 block.remove(i);
                                 pending.push((closed, search));
+                                continue;
                             }
                         }
                     }
@@ -518,7 +520,12 @@ mod tests {
         let prog = vec![
             Stmt::If {
                 cond: COND,
-                then: vec![act(4, specific), act(1, specific), act(0, specific), Stmt::Hole(HoleKind::Branch)],
+                then: vec![
+                    act(4, specific),
+                    act(1, specific),
+                    act(0, specific),
+                    Stmt::Hole(HoleKind::Branch),
+                ],
                 otherwise: vec![],
             },
             act(2, general),

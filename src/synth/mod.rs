@@ -36,6 +36,8 @@ pub struct Config {
     pub holdout_start: u64,
     /// Rounds of "validate, add a failing held-out seed to the search seeds, search again".
     pub rounds: usize,
+    /// Complete this sketch instead of searching for one (`regusc synth --sketch`).
+    pub sketch: Option<Vec<Stmt>>,
 }
 
 impl Default for Config {
@@ -50,6 +52,7 @@ impl Default for Config {
             holdout: 1000,
             holdout_start: 100_000,
             rounds: 3,
+            sketch: None,
         }
     }
 }
@@ -279,6 +282,17 @@ fn search<D: Domain + Clone>(
     started: Instant,
     progress: &mut dyn FnMut(&Progress),
 ) -> (Option<Vec<Stmt>>, f64, Option<Vec<Stmt>>, usize) {
+    if let Some(sketch) = &cfg.sketch {
+        let c = complete::complete(sketch.clone(), env, cfg.params, rng, counters, deadline);
+        progress(&Progress {
+            rollouts: 1,
+            best: if c.solution.is_some() { 1.0 } else { c.best },
+            counters: *counters,
+            elapsed: started.elapsed(),
+        });
+        let best = if c.solution.is_some() { 1.0 } else { c.best };
+        return (c.solution, best, c.best_program, 1);
+    }
     let mut tree = Tree::new(vocab.literals(), cfg.max_loops);
     let mut cache: HashMap<Vec<Sk>, f64> = HashMap::new();
     let mut rollouts = 0;
@@ -340,4 +354,70 @@ fn render(names: &Names<'_>, program: &[Stmt], info: &DomainInfo, annotate: bool
     let body = names.source(program, annotate);
     let text = format!("import {};\n\n{body}", info.name);
     crate::fmt::format_source(&text).unwrap_or(text)
+}
+
+/// A checked sketch (holes allowed) as a partial program: loops and branches on single literals,
+/// skill calls, holes. Anything else is refused, with the span of the first statement that is.
+pub fn sketch_from_ir(
+    nodes: &[crate::ir::Node],
+    vocab: &Vocabulary,
+) -> Result<Vec<Stmt>, crate::span::Span> {
+    use crate::ir::{Cond, Node};
+    let lit = |c: &Cond, span| -> Result<Lit, crate::span::Span> {
+        let (c, negated) = match c {
+            Cond::Not(inner) => (&**inner, true),
+            other => (other, false),
+        };
+        match c {
+            Cond::Pred { id, args } => vocab
+                .instances
+                .iter()
+                .position(|(p, a)| p == id && a == args)
+                .map(|i| Lit {
+                    inst: i as u16,
+                    negated,
+                })
+                .ok_or(span),
+            _ => Err(span),
+        }
+    };
+    let mut out = Vec::new();
+    for n in nodes {
+        match n {
+            Node::Skill { id, args, span } => {
+                let action = vocab
+                    .actions
+                    .iter()
+                    .position(|a| a.skill == *id && a.args == *args)
+                    .ok_or(*span)?;
+                out.push(Stmt::Act {
+                    action: action as u16,
+                    pre: prog::Abs::BOTTOM,
+                    post: prog::Abs::BOTTOM,
+                });
+            }
+            Node::While { cond, body, span } => out.push(Stmt::While {
+                cond: lit(cond, *span)?,
+                body: sketch_from_ir(body, vocab)?,
+            }),
+            Node::If {
+                arms,
+                otherwise,
+                span,
+            } if arms.len() == 1 => out.push(Stmt::If {
+                cond: lit(&arms[0].0, *span)?,
+                then: sketch_from_ir(&arms[0].1, vocab)?,
+                otherwise: sketch_from_ir(otherwise, vocab)?,
+            }),
+            Node::Hole { .. } => out.push(Stmt::Hole(prog::HoleKind::Block)),
+            Node::Skip { .. } => {}
+            Node::If { span, .. } | Node::Call { span, .. } | Node::Return { span } => {
+                return Err(*span)
+            }
+            Node::Checked { node, .. } => {
+                out.extend(sketch_from_ir(std::slice::from_ref(node), vocab)?)
+            }
+        }
+    }
+    Ok(out)
 }

@@ -428,3 +428,58 @@ fn missing_task_and_unwritable_output() {
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("error[E0503]"), "{}", stderr(&o));
 }
+
+#[test]
+fn synth_writes_a_program_that_runs() {
+    let d = scratch("synth");
+    let out = d.join("topOff.regus").display().to_string();
+    let o = regusc(&[
+        "synth",
+        "--env",
+        "karel",
+        "--task",
+        "topOff",
+        "--holdout",
+        "100",
+        "--out",
+        &out,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["found"], true);
+    assert_eq!(v["holdout"]["success_rate"], 1.0);
+    assert!(v["environment_steps"].as_u64().expect("steps") > 0);
+    let text = std::fs::read_to_string(&out).expect("written");
+    assert!(
+        text.starts_with("// Synthesized by `regusc synth"),
+        "{text}"
+    );
+    assert_eq!(code(&regusc(&["check", &out])), 0);
+    assert_eq!(code(&regusc(&["fmt", "--check", &out])), 0);
+    let o = regusc(&[
+        "run",
+        &out,
+        "--seed",
+        "1000",
+        "--check-annotations",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(json(&o)["reward"], 1.0);
+    // A sketch the synthesizer cannot complete is a diagnostic.
+    let sketch = write(
+        &d,
+        "bad.sketch.regus",
+        "while (frontIsClear() and leftIsClear()) {\n    ??\n}\n",
+    );
+    let o = regusc(&["synth", "--task", "maze", "--sketch", &sketch]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("error[E0510]"), "{}", stderr(&o));
+    assert_eq!(
+        code(&regusc(&["synth", "--task", "maze", "--timeout", "-1"])),
+        2
+    );
+}

@@ -121,7 +121,9 @@ fn held_out_failures_join_the_search_seeds() {
     let r = run_synth(Task::Maze, &cfg);
     assert!(r.rounds > 1, "{} round(s)", r.rounds);
     assert!(r.search_seeds.len() > 1);
-    assert!(r.search_seeds[1..].iter().all(|s| (100_000..100_200).contains(s)));
+    assert!(r.search_seeds[1..]
+        .iter()
+        .all(|s| (100_000..100_200).contains(s)));
 }
 
 #[test]
@@ -140,4 +142,32 @@ fn an_exhausted_budget_is_reported_as_partial() {
     assert!(r.validation.is_none());
     assert_eq!(r.rollouts, 1);
     assert!(r.best_source.is_some(), "the best partial program is kept");
+}
+
+#[test]
+fn completing_the_papers_clean_house_sketch_gives_fig_5b() {
+    // Equation (2) of the paper; the completer alone must find the program of Fig. 5b.
+    let mut s = Session::with_env("karel");
+    s.options.sketch = true;
+    let id = s.add_source(
+        "sketch.regus",
+        "while (not present(marker)) {\n    while (not present(marker)) {\n        ??C1\n    }\n    ??C2\n}\n??C3\n",
+    );
+    let ir = s
+        .compile(id)
+        .program
+        .expect("a sketch compiles with holes allowed");
+    let vocab = Vocabulary::new(&ir.declarations, &KAREL);
+    let sketch = synth::sketch_from_ir(&ir.body, &vocab).expect("a sketch of loops and holes");
+    let cfg = Config {
+        sketch: Some(sketch),
+        ..config()
+    };
+    let r = run_synth(Task::CleanHouse, &cfg);
+    let source = r.source.expect("completed");
+    assert_eq!(
+        plain(&source),
+        "import karel;\n\nwhile (not present(marker)) {\n    while (not present(marker)) {\n        if (leftIsClear()) {\n            turnLeft();\n        }\n        if (not frontIsClear()) {\n            turnRight();\n        }\n        move();\n    }\n    pickUp(marker);\n}"
+    );
+    assert_eq!(r.validation.expect("validated").success_rate, 1.0);
 }
