@@ -48,7 +48,7 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 1000)]
     pub holdout: u64,
     /// Rounds of: validate, add a failing held-out seed to the search seeds, search again.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 5)]
     pub rounds: usize,
     /// Complete this sketch (a program with `??` holes) instead of searching for one.
     #[arg(long, value_name = "FILE")]

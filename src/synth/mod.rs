@@ -51,7 +51,7 @@ impl Default for Config {
             timeout: None,
             holdout: 1000,
             holdout_start: 100_000,
-            rounds: 3,
+            rounds: 5,
             sketch: None,
         }
     }

@@ -171,3 +171,49 @@ fn completing_the_papers_clean_house_sketch_gives_fig_5b() {
     );
     assert_eq!(r.validation.expect("validated").success_rate, 1.0);
 }
+
+/// `synth::exec` (the synthesizer's runs) and `eval` (the interpreter) agree: on every library program
+/// the synthesizer can express, the same reward, fuel and stop on 50 seeds.
+#[test]
+fn the_synthesizers_runs_agree_with_the_interpreter() {
+    use regusc::synth::exec::{self, Stop, Table};
+    let dir = crate::support::root().join("programs/karel");
+    let mut compared = 0;
+    for f in crate::fixtures::walk(&dir) {
+        let name = f
+            .file_name()
+            .and_then(|n| n.to_str())
+            .expect("name")
+            .to_string();
+        let task = Task::from_name(name.split('.').next().expect("stem")).expect("task");
+        let mut s = Session::with_env("karel");
+        let id = s.add_path(&f).expect("readable");
+        let p = s.compile(id).program.expect("library programs compile");
+        let vocab = Vocabulary::new(&p.declarations, &KAREL);
+        let Ok(sk) = synth::sketch_from_ir(&p.body, &vocab) else {
+            continue; // `and`, procedures: not in the synthesizer's language
+        };
+        let table = Table {
+            instances: &vocab.instances,
+            actions: &vocab.actions,
+        };
+        for seed in 0..50 {
+            let mut a = Karel::new(task);
+            a.reset_seed(seed);
+            let mut b = a.clone();
+            let o = regusc::eval::run(&p, &mut a, regusc::eval::Limits::default());
+            let mut prog = sk.clone();
+            let r = exec::run(&mut prog, &mut b, &table, false);
+            let Stop::Done(t) = r.stop else {
+                panic!("{name}: a program without holes stopped at {:?}", r.stop)
+            };
+            assert_eq!(
+                (o.reward, o.steps, o.terminated_by, o.skills),
+                (r.reward, b.steps(), t, r.skills),
+                "{name} seed {seed}"
+            );
+        }
+        compared += 1;
+    }
+    assert!(compared >= 15, "only {compared} programs compared");
+}
