@@ -148,6 +148,9 @@ pub trait Domain {
     fn goal_reward(&self) -> f64 {
         1.0
     }
+    /// Stop runs (as `goal`) once the reward reaches `goal` instead of the task's goal: the
+    /// synthesizer's sub-goals. Kept across resets. Domains without sub-goals may ignore it.
+    fn set_goal(&mut self, _goal: f64) {}
     /// Where the agent is, as a number that changes when it moves (Karel: the hero's cell). The
     /// synthesizer uses it to tell whether a loop body has made progress; a domain without a notion
     /// of position may keep the default.

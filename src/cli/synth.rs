@@ -138,6 +138,12 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         holdout_start: 100_000,
         rounds: a.rounds,
         sketch,
+        // The artifact reaches doorKey's key (0.5) first, then the target.
+        sub_goals: if task == Task::DoorKey {
+            vec![0.5]
+        } else {
+            Vec::new()
+        },
     };
     let make = |seed: u64| {
         let mut k = Karel::new(task);

@@ -210,6 +210,8 @@ pub struct Karel {
     /// The `max_steps` line of the initial world, kept for snapshots.
     world_max_steps: Option<u64>,
     frames: Option<Vec<World>>,
+    /// The reward at which a run stops as `goal` (1.0; the synthesizer may set a sub-goal).
+    goal: f64,
 }
 
 impl Karel {
@@ -226,6 +228,7 @@ impl Karel {
             stop: None,
             world_max_steps: None,
             frames: None,
+            goal: 1.0,
         };
         k.reset_seed(0);
         k
@@ -401,7 +404,7 @@ impl Domain for Karel {
         if self.task == Task::Seeder && b.multi > 0 {
             self.steps = self.max_steps.saturating_add(1);
             self.stop = Some(Termination::Fuel);
-        } else if self.score >= 1.0 {
+        } else if self.score >= self.goal {
             self.stop = Some(Termination::Goal);
         } else if self.score <= -1.0 {
             self.stop = Some(Termination::Failure);
@@ -441,7 +444,11 @@ impl Domain for Karel {
     }
 
     fn goal_reward(&self) -> f64 {
-        1.0
+        self.goal
+    }
+
+    fn set_goal(&mut self, goal: f64) {
+        self.goal = goal;
     }
 }
 

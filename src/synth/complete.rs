@@ -40,7 +40,9 @@ impl Default for Params {
 pub struct Env<'a, D> {
     pub starts: &'a [D],
     pub table: &'a Table<'a>,
-    pub goal: f64,
+    /// The goals in turn: a program reaching one on every seed is searched on for the next (the
+    /// artifact's sub-goals, doorKey's 0.5 then 1.0); the last is the task's goal.
+    pub goals: &'a [f64],
     /// Pairs of action indices that undo each other (`turnLeft`/`turnRight`, `pickUp`/`put`).
     pub inverse: &'a [(u16, u16)],
 }
@@ -108,6 +110,9 @@ enum Verdict {
 
 struct Search<'e, 'a, D> {
     env: &'e Env<'a, D>,
+    /// The search seeds' initial states, stopping at the current goal.
+    starts: Vec<D>,
+    goal: f64,
     params: Params,
     counters: &'e mut Counters,
     queue: BinaryHeap<Cand>,
@@ -125,8 +130,25 @@ pub fn complete<D: Domain + Clone>(
     counters: &mut Counters,
     deadline: Option<Instant>,
 ) -> Completion {
+    let goals: Vec<f64> = if env.goals.is_empty() {
+        vec![1.0]
+    } else {
+        env.goals.to_vec()
+    };
+    let staged = |g: f64| -> Vec<D> {
+        env.starts
+            .iter()
+            .map(|d| {
+                let mut d = d.clone();
+                d.set_goal(g);
+                d
+            })
+            .collect()
+    };
     let mut s = Search {
         env,
+        starts: staged(goals[0]),
+        goal: goals[0],
         params,
         counters,
         queue: BinaryHeap::new(),
@@ -139,20 +161,42 @@ pub fn complete<D: Domain + Clone>(
     } else {
         params.pops
     };
-    if let Some(found) = s.consider(sketch, 0) {
-        return s.done(Some(found));
-    }
-    for _ in 0..budget {
-        if deadline.is_some_and(|d| Instant::now() >= d) {
-            break;
-        }
-        let Some(c) = s.queue.pop() else { break };
-        let children = s.expand(c, rng);
-        for (prog, search) in children {
-            if let Some(found) = s.consider(prog, search) {
-                return s.done(Some(found));
+    let mut stage = 0;
+    let mut start = Some(sketch);
+    let mut pops = 0;
+    'stages: loop {
+        if let Some(first) = start.take() {
+            if let Some(found) = s.consider(first, 0) {
+                match s.next_stage(&goals, &mut stage, &staged) {
+                    true => {
+                        start = Some(found);
+                        continue 'stages;
+                    }
+                    false => return s.done(Some(found)),
+                }
             }
         }
+        while pops < budget {
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                break 'stages;
+            }
+            pops += 1;
+            let Some(c) = s.queue.pop() else {
+                break 'stages;
+            };
+            let children = s.expand(c, rng);
+            for (prog, search) in children {
+                if let Some(found) = s.consider(prog, search) {
+                    if s.next_stage(&goals, &mut stage, &staged) {
+                        // A sub-goal on every seed: search on from this program, with a new queue.
+                        start = Some(found);
+                        continue 'stages;
+                    }
+                    return s.done(Some(found));
+                }
+            }
+        }
+        break;
     }
     s.done(None)
 }
@@ -171,6 +215,23 @@ fn count_loops(block: &[Stmt]) -> usize {
 }
 
 impl<D: Domain + Clone> Search<'_, '_, D> {
+    /// After a success: move on to the next goal if there is one (clearing the queue).
+    fn next_stage(
+        &mut self,
+        goals: &[f64],
+        stage: &mut usize,
+        staged: &dyn Fn(f64) -> Vec<D>,
+    ) -> bool {
+        if *stage + 1 >= goals.len() {
+            return false;
+        }
+        *stage += 1;
+        self.goal = goals[*stage];
+        self.starts = staged(self.goal);
+        self.queue.clear();
+        true
+    }
+
     fn done(self, solution: Option<Vec<Stmt>>) -> Completion {
         Completion {
             solution,
@@ -253,10 +314,10 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
     /// classify it as the artifact does.
     fn evaluate(&mut self, mut prog: Vec<Stmt>, mut search: usize) -> Verdict {
         self.counters.programs += 1;
-        let n = self.env.starts.len();
-        let goal = self.env.goal - 1e-9;
+        let n = self.starts.len();
+        let goal = self.goal - 1e-9;
         for _ in 0..=n {
-            let Some(start) = self.env.starts.get(search) else {
+            let Some(start) = self.starts.get(search) else {
                 return Verdict::Fail;
             };
             let mut d = start.clone();
@@ -272,7 +333,7 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
             // is discarded (the artifact runs them in separate processes).
             let mut total = run.reward;
             let mut below = None;
-            for (i, start) in self.env.starts.iter().enumerate() {
+            for (i, start) in self.starts.iter().enumerate() {
                 if i == search {
                     continue;
                 }

@@ -38,6 +38,8 @@ pub struct Config {
     pub rounds: usize,
     /// Complete this sketch instead of searching for one (`regusc synth --sketch`).
     pub sketch: Option<Vec<Stmt>>,
+    /// Goals below the task's to reach first, in order (doorKey: 0.5, the key).
+    pub sub_goals: Vec<f64>,
 }
 
 impl Default for Config {
@@ -53,6 +55,7 @@ impl Default for Config {
             holdout_start: 100_000,
             rounds: 5,
             sketch: None,
+            sub_goals: Vec::new(),
         }
     }
 }
@@ -210,10 +213,17 @@ pub fn synthesize<D: Domain + Clone>(
         result.rounds = round + 1;
         let starts: Vec<D> = search_seeds.iter().map(|&s| make(s)).collect();
         let goal = starts.first().map_or(1.0, Domain::goal_reward);
+        let mut goals: Vec<f64> = cfg
+            .sub_goals
+            .iter()
+            .copied()
+            .filter(|g| *g < goal)
+            .collect();
+        goals.push(goal);
         let env = Env {
             starts: &starts,
             table: &table,
-            goal,
+            goals: &goals,
             inverse: &vocab.inverse,
         };
         let (found, best, best_program, rollouts) = search(

@@ -170,7 +170,9 @@ pub fn stmt_at<'a>(prog: &'a mut Vec<Stmt>, path: &[(u16, u8)]) -> Option<&'a mu
     block.get_mut(i)
 }
 
-/// Remove every hole (a finished program's holes were never reached).
+/// Remove every hole: a finished program's holes were never reached. A loop left with an empty body
+/// was never entered on the search seeds (entering it would have reached its hole), so it goes too,
+/// rather than spin on an unseen state; so does a branch left empty on both sides.
 pub fn strip_holes(block: &mut Vec<Stmt>) {
     block.retain(|s| !matches!(s, Stmt::Hole(_)));
     for s in block.iter_mut() {
@@ -185,6 +187,13 @@ pub fn strip_holes(block: &mut Vec<Stmt>) {
             _ => {}
         }
     }
+    block.retain(|s| match s {
+        Stmt::While { body, .. } => !body.is_empty(),
+        Stmt::If {
+            then, otherwise, ..
+        } => !(then.is_empty() && otherwise.is_empty()),
+        _ => true,
+    });
 }
 
 /// Printing context: names of the predicate instances and actions.
@@ -310,5 +319,46 @@ mod tests {
             negated: true,
         };
         assert!(l.holds(0b0011) && !l.holds(0b1000));
+    }
+
+    #[test]
+    fn stripping_holes_drops_loops_that_never_ran() {
+        let act = Stmt::Act {
+            action: 0,
+            pre: Abs::BOTTOM,
+            post: Abs::BOTTOM,
+        };
+        let lit = Lit {
+            inst: 0,
+            negated: false,
+        };
+        let mut p = vec![
+            Stmt::While {
+                cond: lit,
+                body: vec![Stmt::Hole(HoleKind::Block)],
+            },
+            act.clone(),
+            Stmt::While {
+                cond: lit,
+                body: vec![act.clone(), Stmt::Hole(HoleKind::Block)],
+            },
+            Stmt::If {
+                cond: lit,
+                then: vec![Stmt::Hole(HoleKind::Branch)],
+                otherwise: vec![],
+            },
+            Stmt::Hole(HoleKind::Block),
+        ];
+        strip_holes(&mut p);
+        assert_eq!(
+            p,
+            vec![
+                act.clone(),
+                Stmt::While {
+                    cond: lit,
+                    body: vec![act]
+                }
+            ]
+        );
     }
 }

@@ -217,3 +217,27 @@ fn the_synthesizers_runs_agree_with_the_interpreter() {
     }
     assert!(compared >= 15, "only {compared} programs compared");
 }
+
+#[test]
+fn sub_goals_are_reached_in_turn() {
+    // fourCorners pays 0.25 a corner: with a sub-goal the completer first solves two corners, then
+    // searches on from that program for all four.
+    let cfg = Config {
+        sub_goals: vec![0.5],
+        ..config()
+    };
+    let r = run_synth(Task::FourCorners, &cfg);
+    assert!(r.source.is_some());
+    assert_eq!(r.validation.expect("validated").success_rate, 1.0);
+    // A sub-goal stops a run as the goal does.
+    let mut k = Karel::new(Task::Harvester);
+    k.set_goal(0.02);
+    k.reset_seed(0);
+    let pick = KAREL.skill_id("pickUp").expect("pickUp");
+    let mv = KAREL.skill_id("move").expect("move");
+    k.skill(pick, &[0]);
+    assert_eq!(k.status(), None);
+    k.skill(mv, &[]);
+    k.skill(pick, &[0]);
+    assert_eq!(k.status(), Some(regusc::domain::Termination::Goal));
+}
