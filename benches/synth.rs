@@ -37,6 +37,7 @@ fn main() {
         (Task::CleanHouse, "537.67", "743"),
         (Task::Harvester, "171.38", "452"),
         (Task::Seeder, "259.54", "801"),
+        (Task::DoorKey, "2623.51", "-"),
     ];
     for (task, paper, artifact) in reference {
         let make = |seed: u64| {
@@ -55,12 +56,15 @@ fn main() {
                 })
                 .collect()
         };
-        let hard = task == Task::Seeder;
+        let hard = matches!(task, Task::Seeder | Task::DoorKey);
         let mut cfg = Config {
             seeds: if task == Task::Harvester { 1 } else { 5 },
             timeout: Some(std::time::Duration::from_secs(if hard { 120 } else { 60 })),
             ..Config::default()
         };
+        if task == Task::DoorKey {
+            cfg.sub_goals = vec![0.5];
+        }
         if hard {
             cfg.params.lambda = 0.2;
             cfg.params.pops = 600;

@@ -195,12 +195,10 @@ impl Tree {
                 .filter(|&k| !self.nodes[k].exhausted)
                 .collect();
             if kids.is_empty() {
+                // Nothing left below: mark it, and start again from the root.
                 self.mark_exhausted(n);
-                return if self.nodes[0].exhausted {
-                    None
-                } else {
-                    self.select(rng)
-                };
+                n = 0;
+                continue;
             }
             let unvisited: Vec<usize> = kids
                 .iter()
