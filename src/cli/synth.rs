@@ -53,6 +53,9 @@ pub struct SynthArgs {
     /// Complete this sketch (a program with `??` holes) instead of searching for one.
     #[arg(long, value_name = "FILE")]
     pub sketch: Option<PathBuf>,
+    /// Write the learning curve (best reward against environment steps, one row per rollout) as CSV.
+    #[arg(long, value_name = "FILE")]
+    pub curve: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -168,7 +171,9 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
             .collect()
     };
     let show = std::io::stderr().is_terminal() && a.format == Format::Human;
+    let mut curve: Vec<synth::Progress> = Vec::new();
     let mut progress = |p: &synth::Progress| {
+        curve.push(*p);
         if show {
             err!(
                 "\r  rollouts {:>4}  best {:.3}  programs {:>8}  env steps {:>10}  {:>6.1} s ",
@@ -185,6 +190,26 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         errln!();
     }
     let text = program_text(&a, task, &result);
+    if let Some(path) = &a.curve {
+        let mut csv = String::from("rollout,environment_steps,programs,best_reward,seconds\n");
+        for p in &curve {
+            csv.push_str(&format!(
+                "{},{},{},{},{:.6}\n",
+                p.rollouts,
+                p.counters.env_steps,
+                p.counters.programs,
+                p.best,
+                p.elapsed.as_secs_f64()
+            ));
+        }
+        if let Err(e) = std::fs::write(path, csv) {
+            print_plain(
+                ctx,
+                &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", path.display())),
+            );
+            return 1;
+        }
+    }
     if let Some(path) = &a.out {
         if let Err(e) = std::fs::write(path, &text) {
             print_plain(
@@ -213,6 +238,10 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
                 "rollouts": result.rollouts,
                 "rounds": result.rounds,
                 "timed_out": result.timed_out,
+                "curve": curve
+                    .iter()
+                    .map(|p| json!({ "environment_steps": p.counters.env_steps, "best_reward": p.best }))
+                    .collect::<Vec<_>>(),
             });
             outln!("{v}");
         }

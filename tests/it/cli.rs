@@ -433,6 +433,7 @@ fn missing_task_and_unwritable_output() {
 fn synth_writes_a_program_that_runs() {
     let d = scratch("synth");
     let out = d.join("topOff.regus").display().to_string();
+    let curve = d.join("curve.csv").display().to_string();
     let o = regusc(&[
         "synth",
         "--env",
@@ -443,12 +444,27 @@ fn synth_writes_a_program_that_runs() {
         "100",
         "--out",
         &out,
+        "--curve",
+        &curve,
         "--format",
         "json",
     ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let v = json(&o);
     assert_eq!(v["found"], true);
+    let rows = std::fs::read_to_string(&curve).expect("curve written");
+    assert!(
+        rows.starts_with("rollout,environment_steps,programs,best_reward,seconds\n"),
+        "{rows}"
+    );
+    assert_eq!(
+        rows.lines().count(),
+        1 + v["rollouts"].as_u64().expect("rollouts") as usize
+    );
+    assert_eq!(
+        v["curve"].as_array().expect("curve").len(),
+        rows.lines().count() - 1
+    );
     assert_eq!(v["holdout"]["success_rate"], 1.0);
     assert!(v["environment_steps"].as_u64().expect("steps") > 0);
     let text = std::fs::read_to_string(&out).expect("written");
