@@ -132,6 +132,16 @@ pub(super) fn task_flag(ctx: &Ctx, flag: Option<&str>) -> Result<Option<Task>, u
     }
 }
 
+/// `--env` and `--task` of the commands that need both and run no program file (`synth`, `world`):
+/// the environment must be Karel, the only one so far.
+pub(super) fn env_and_task(ctx: &Ctx, env: &str, task: &str) -> Result<Task, u8> {
+    if env != "karel" {
+        print_plain(ctx, &crate::session::unknown_env(env));
+        return Err(2);
+    }
+    task_flag(ctx, Some(task))?.ok_or(2)
+}
+
 /// The task a program file's name suggests: its stem up to the first dot (`maze.regus`,
 /// `maze.leftwall.regus` → `maze`).
 fn stem_task(file: &Path) -> Option<Task> {

@@ -61,13 +61,8 @@ pub struct SynthArgs {
 }
 
 pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
-    if a.env != "karel" {
-        print_plain(ctx, &crate::session::unknown_env(&a.env));
-        return 2;
-    }
-    let task = match super::run::task_flag(ctx, Some(&a.task)) {
-        Ok(Some(t)) => t,
-        Ok(None) => return 2,
+    let task = match super::run::env_and_task(ctx, &a.env, &a.task) {
+        Ok(t) => t,
         Err(code) => return code,
     };
     if a.timeout.is_some_and(|t| !(t.is_finite() && t > 0.0)) {

@@ -21,13 +21,8 @@ pub struct WorldArgs {
 }
 
 pub fn world(ctx: &Ctx, a: WorldArgs) -> u8 {
-    if a.env != "karel" {
-        print_plain(ctx, &crate::session::unknown_env(&a.env));
-        return 2;
-    }
-    let task = match super::run::task_flag(ctx, Some(&a.task)) {
-        Ok(Some(t)) => t,
-        Ok(None) => return 2,
+    let task = match super::run::env_and_task(ctx, &a.env, &a.task) {
+        Ok(t) => t,
         Err(code) => return code,
     };
     let text = format!(
