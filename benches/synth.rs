@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use regusc::domain::Domain;
 use regusc::karel::{Karel, Task, KAREL};
 use regusc::session::Session;
-use regusc::synth::{self, Config, Vocabulary};
+use regusc::synth::{self, Config, Strategy, Vocabulary};
 
 fn main() {
     let mut s = Session::with_env("karel");
@@ -86,5 +86,47 @@ fn main() {
             paper,
             artifact
         );
+    }
+
+    // The ablations of Table 1: each strategy, 30 s at most, one round, search seed 0.
+    println!("\nthe ablations of the paper's Table 1 (seconds to a program on the 5 search seeds; 30 s budget)\n");
+    let strategies = [
+        ("regus", Strategy::Regus),
+        ("enum-s+prog", Strategy::EnumSProg),
+        ("sket+enum-r", Strategy::SketEnumR),
+        ("enum-r", Strategy::EnumR),
+        ("enum-s", Strategy::EnumS),
+    ];
+    print!("{:<13}", "strategy");
+    let tasks = [Task::FourCorners, Task::TopOff, Task::StairClimber, Task::Maze, Task::CleanHouse];
+    for t in tasks {
+        print!(" {:>13}", t.name());
+    }
+    println!();
+    for (name, strategy) in strategies {
+        print!("{name:<13}");
+        for task in tasks {
+            let make = |seed: u64| {
+                let mut k = Karel::new(task);
+                k.reset_seed(seed);
+                k
+            };
+            let validate = |_: &str, seeds: std::ops::Range<u64>| -> Vec<f64> { seeds.map(|_| 1.0).collect() };
+            let cfg = Config {
+                strategy,
+                rounds: 1,
+                holdout: 0,
+                timeout: Some(std::time::Duration::from_secs(30)),
+                ..Config::default()
+            };
+            let r = synth::synthesize(&vocab, &KAREL, &make, &validate, &cfg, &mut |_| {});
+            let cell = if r.source.is_some() {
+                format!("{:.3}", r.elapsed.as_secs_f64())
+            } else {
+                ">30".to_string()
+            };
+            print!(" {cell:>13}");
+        }
+        println!();
     }
 }

@@ -53,11 +53,44 @@ pub struct SynthArgs {
     /// Complete this sketch (a program with `??` holes) instead of searching for one.
     #[arg(long, value_name = "FILE")]
     pub sketch: Option<PathBuf>,
+    /// The search: ReGuS, or one of the ablations of the paper's Table 1.
+    #[arg(long, value_enum, default_value_t = StrategyArg::Regus)]
+    pub strategy: StrategyArg,
     /// Write the learning curve (best reward against environment steps, one row per rollout) as CSV.
     #[arg(long, value_name = "FILE")]
     pub curve: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum StrategyArg {
+    /// Tree search over loop sketches, reward-guided completion, conditionals on demand.
+    Regus,
+    /// Sketches enumerated by size, completed by the reward-guided completer.
+    #[value(name = "enum-s+prog")]
+    EnumSProg,
+    /// Tree search over sketches, completed by reward-ranked enumeration without lazy branches.
+    #[value(name = "sket+enum-r")]
+    SketEnumR,
+    /// Top-down enumeration ranked by reward and size, no sketches, no lazy branches.
+    #[value(name = "enum-r")]
+    EnumR,
+    /// Top-down enumeration by size alone.
+    #[value(name = "enum-s")]
+    EnumS,
+}
+
+impl From<StrategyArg> for synth::Strategy {
+    fn from(s: StrategyArg) -> synth::Strategy {
+        match s {
+            StrategyArg::Regus => synth::Strategy::Regus,
+            StrategyArg::EnumSProg => synth::Strategy::EnumSProg,
+            StrategyArg::SketEnumR => synth::Strategy::SketEnumR,
+            StrategyArg::EnumR => synth::Strategy::EnumR,
+            StrategyArg::EnumS => synth::Strategy::EnumS,
+        }
+    }
 }
 
 pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
@@ -124,6 +157,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         params.lambda = l;
     }
     let cfg = Config {
+        strategy: a.strategy.into(),
         seed: a.seed,
         seeds: a
             .seeds

@@ -3,7 +3,7 @@
 //! conditionals synthesized on demand where a skill call meets a state its precondition does not admit
 //! (ACTION-LAZYBRANCH, IF-ERASE, IF-MERGE of Fig. 10).
 
-use super::exec::{self, Stop, Table};
+use super::exec::{self, Mode, Stop, Table};
 use super::prog::{self, Abs, HoleKind, Lit, Path, Stmt};
 use crate::domain::{Domain, Termination};
 use rand::seq::SliceRandom;
@@ -23,6 +23,25 @@ pub struct Params {
     pub pops: usize,
     /// Pops of the queue per sketch with two or more loops.
     pub pops_multi_loop: usize,
+    /// Synthesize conditionals on demand at breakpoints (the paper's lazy branches).
+    pub lazy_branches: bool,
+    /// Which control structures a hole may also become, for the enumerative ablations.
+    pub structures: Structures,
+    /// Rank candidates by reward and cost; without it, by size alone (plain enumeration).
+    pub reward_guided: bool,
+    /// At most this many loops and branches a hole may introduce (with `structures`).
+    pub max_structures: usize,
+}
+
+/// The control structures a hole may become, besides skill calls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Structures {
+    /// None: loops come from the sketch, branches from breakpoints.
+    None,
+    /// `if (ℓ) { ?? }` for every literal ℓ.
+    Branches,
+    /// `if (ℓ) { ?? }` and `while (ℓ) { ?? }`.
+    BranchesAndLoops,
 }
 
 impl Default for Params {
@@ -32,6 +51,10 @@ impl Default for Params {
             max_actions: 20,
             pops: 500,
             pops_multi_loop: 500,
+            lazy_branches: true,
+            structures: Structures::None,
+            reward_guided: true,
+            max_structures: 3,
         }
     }
 }
@@ -287,7 +310,12 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
                     }
                     if prog::actions(&prog) <= self.params.max_actions {
                         self.note_best(&prog, mean);
-                        let priority = -mean + self.params.lambda * prog::actions(&prog) as f64;
+                        let size = prog::actions(&prog) as f64;
+                        let priority = if self.params.reward_guided {
+                            -mean + self.params.lambda * size
+                        } else {
+                            size + prog::structures(&prog) as f64
+                        };
                         self.order += 1;
                         self.queue.push(Cand {
                             prog,
@@ -321,7 +349,12 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
                 return Verdict::Fail;
             };
             let mut d = start.clone();
-            let run = exec::run(&mut prog, &mut d, self.env.table, true);
+            let mode = if self.params.lazy_branches {
+                Mode::Infer
+            } else {
+                Mode::Record
+            };
+            let run = exec::run(&mut prog, &mut d, self.env.table, mode);
             self.counters.env_steps += run.skills;
             let reached = match &run.stop {
                 Stop::Done(Termination::Failure) => return Verdict::Fail,
@@ -339,7 +372,12 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
                 }
                 let mut d = start.clone();
                 let mut copy = prog.clone();
-                let r = exec::run(&mut copy, &mut d, self.env.table, true);
+                let mode = if self.params.lazy_branches {
+                    Mode::Infer
+                } else {
+                    Mode::Forced
+                };
+                let r = exec::run(&mut copy, &mut d, self.env.table, mode);
                 self.counters.env_steps += r.skills;
                 match r.stop {
                     Stop::Done(Termination::Failure) => return Verdict::Fail,
@@ -420,6 +458,12 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
             _ => None,
         });
         let after_loop = i > 0 && matches!(block.get(i - 1), Some(Stmt::While { .. }));
+        // An explicit branch's body may end after its first statements (the ablations' `skip`).
+        let ends_branch = i > 0 && {
+            let mut probe = prog.to_vec();
+            let parent = &path[..path.len().saturating_sub(1)];
+            !parent.is_empty() && matches!(prog::stmt_at(&mut probe, parent), Some(Stmt::If { .. }))
+        };
         let mut out = Vec::new();
         for a in self.actions(previous, rng) {
             let mut child = prog.to_vec();
@@ -435,11 +479,51 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
                 out.push(child);
             }
         }
-        if kind == HoleKind::Block && after_loop {
+        if kind == HoleKind::Block
+            && (after_loop || (ends_branch && self.params.structures != Structures::None))
+        {
             let mut child = prog.to_vec();
             if let Some((block, i)) = prog::block_at(&mut child, path) {
                 block.remove(i);
                 out.push(child);
+            }
+        }
+        // The enumerative ablations: the hole may also open a branch or a loop.
+        if self.params.structures != Structures::None
+            && prog::structures(prog) < self.params.max_structures
+        {
+            let n = self.env.table.instances.len() as u16;
+            let lits = (0..n).flat_map(|inst| {
+                [
+                    Lit {
+                        inst,
+                        negated: false,
+                    },
+                    Lit {
+                        inst,
+                        negated: true,
+                    },
+                ]
+            });
+            for lit in lits {
+                let mut shapes = vec![Stmt::If {
+                    cond: lit,
+                    then: vec![Stmt::Hole(HoleKind::Block)],
+                    otherwise: Vec::new(),
+                }];
+                if self.params.structures == Structures::BranchesAndLoops {
+                    shapes.push(Stmt::While {
+                        cond: lit,
+                        body: vec![Stmt::Hole(HoleKind::Block)],
+                    });
+                }
+                for shape in shapes {
+                    let mut child = prog.to_vec();
+                    if let Some((block, i)) = prog::block_at(&mut child, path) {
+                        block.insert(i, shape);
+                        out.push(child);
+                    }
+                }
             }
         }
         out

@@ -58,13 +58,25 @@ impl Table<'_> {
     }
 }
 
+/// How a run treats the inferred conditions of skill calls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Check them (a call its precondition does not admit is a breakpoint) and widen them: the search
+    /// seed of the reward-guided completer.
+    Infer,
+    /// Widen them, never stop: completers without on-demand conditionals.
+    Record,
+    /// Ignore them.
+    Forced,
+}
+
 /// Guards against loops that cost no fuel.
 const MAX_ITERATIONS: u64 = 1_000_000;
 
 struct Machine<'t, 'a, D: ?Sized> {
     table: &'t Table<'a>,
     domain: &'t mut D,
-    infer: bool,
+    mode: Mode,
     reward: f64,
     skills: u64,
     iterations: u64,
@@ -77,19 +89,18 @@ enum Flow {
     Stop(Stop),
 }
 
-/// Run `prog` in `domain` (already reset). With `infer`, skill calls check and widen their conditions
-/// (the search seed); without it, conditions are ignored (the other seeds).
+/// Run `prog` in `domain` (already reset), treating inferred conditions as `mode` says.
 pub fn run<D: Domain + ?Sized>(
     prog: &mut [Stmt],
     domain: &mut D,
     table: &Table<'_>,
-    infer: bool,
+    mode: Mode,
 ) -> Run {
     let reward = domain.initial_reward();
     let mut m = Machine {
         table,
         domain,
-        infer,
+        mode,
         reward,
         skills: 0,
         iterations: 0,
@@ -129,9 +140,9 @@ impl<D: Domain + ?Sized> Machine<'_, '_, D> {
                 let Some(a) = self.table.actions.get(*action as usize) else {
                     return Flow::Normal;
                 };
-                if self.infer {
+                if self.mode != Mode::Forced {
                     let state = self.table.state(self.domain);
-                    if !pre.bottom && !pre.admits(state) {
+                    if self.mode == Mode::Infer && !pre.bottom && !pre.admits(state) {
                         return Flow::Stop(Stop::Breakpoint {
                             path: path.clone(),
                             state,
@@ -143,7 +154,7 @@ impl<D: Domain + ?Sized> Machine<'_, '_, D> {
                 let r = self.domain.skill(a.skill, a.args.resolve(&[], &mut buf));
                 self.reward += r;
                 self.skills += 1;
-                if self.infer {
+                if self.mode != Mode::Forced {
                     let after = self.table.state(self.domain);
                     *post = post.join(Abs::of_state(after, self.table.instances.len()));
                 }

@@ -17,9 +17,29 @@ use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
+/// The search strategies of the paper's Table 1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Strategy {
+    /// ReGuS: tree search over loop sketches, each completed by the reward-guided completer with
+    /// conditionals synthesized on demand.
+    #[default]
+    Regus,
+    /// Sketches enumerated by cost (no tree search), completed by the reward-guided completer.
+    EnumSProg,
+    /// Tree search over sketches, completed by reward-ranked enumeration without lazy branches
+    /// (holes may become `if`s).
+    SketEnumR,
+    /// Top-down enumeration ranked by reward and cost: no sketches, no lazy branches (holes may
+    /// become `if`s and `while`s).
+    EnumR,
+    /// Top-down enumeration in order of size alone.
+    EnumS,
+}
+
 /// How to search.
 #[derive(Clone, Debug)]
 pub struct Config {
+    pub strategy: Strategy,
     /// The first search seed; every random choice of the search flows from it too.
     pub seed: u64,
     /// How many seeds a program must solve: `seed`, `seed + 1000`, ... (the artifact's five).
@@ -45,6 +65,7 @@ pub struct Config {
 impl Default for Config {
     fn default() -> Config {
         Config {
+            strategy: Strategy::Regus,
             seed: 0,
             seeds: 5,
             rollouts: 1000,
@@ -292,8 +313,24 @@ fn search<D: Domain + Clone>(
     started: Instant,
     progress: &mut dyn FnMut(&Progress),
 ) -> (Option<Vec<Stmt>>, f64, Option<Vec<Stmt>>, usize) {
-    if let Some(sketch) = &cfg.sketch {
-        let c = complete::complete(sketch.clone(), env, cfg.params, rng, counters, deadline);
+    let single = match cfg.strategy {
+        _ if cfg.sketch.is_some() => cfg.sketch.clone().map(|s| (s, cfg.params)),
+        Strategy::EnumR | Strategy::EnumS => Some((
+            vec![Stmt::Hole(prog::HoleKind::Block)],
+            complete::Params {
+                lazy_branches: false,
+                structures: complete::Structures::BranchesAndLoops,
+                reward_guided: cfg.strategy == Strategy::EnumR,
+                // One long enumeration instead of many sketches.
+                pops: cfg.params.pops.saturating_mul(cfg.rollouts.max(1)),
+                pops_multi_loop: cfg.params.pops.saturating_mul(cfg.rollouts.max(1)),
+                ..cfg.params
+            },
+        )),
+        _ => None,
+    };
+    if let Some((sketch, params)) = single {
+        let c = complete::complete(sketch, env, params, rng, counters, deadline);
         progress(&Progress {
             rollouts: 1,
             best: if c.solution.is_some() { 1.0 } else { c.best },
@@ -303,6 +340,17 @@ fn search<D: Domain + Clone>(
         let best = if c.solution.is_some() { 1.0 } else { c.best };
         return (c.solution, best, c.best_program, 1);
     }
+    let params = match cfg.strategy {
+        Strategy::SketEnumR => complete::Params {
+            lazy_branches: false,
+            structures: complete::Structures::Branches,
+            ..cfg.params
+        },
+        _ => cfg.params,
+    };
+    // enum-s+prog: the sketches in order of size, breadth first, instead of the tree search.
+    let mut by_size: std::collections::VecDeque<Vec<Sk>> =
+        std::collections::VecDeque::from([vec![Sk::S]]);
     let mut tree = Tree::new(vocab.literals(), cfg.max_loops);
     let mut cache: HashMap<Vec<Sk>, f64> = HashMap::new();
     let mut rollouts = 0;
@@ -314,8 +362,14 @@ fn search<D: Domain + Clone>(
         if deadline.is_some_and(|d| Instant::now() >= d) {
             break;
         }
-        let Some(n) = tree.select(rng) else { break };
-        let sketch: Vec<Sk> = tree.nodes[n].sketch.clone();
+        let (n, sketch) = if cfg.strategy == Strategy::EnumSProg {
+            let Some(sk) = by_size.pop_front() else { break };
+            by_size.extend(mcts::children(&sk, &tree.literals, cfg.max_loops));
+            (None, sk)
+        } else {
+            let Some(n) = tree.select(rng) else { break };
+            (Some(n), tree.nodes[n].sketch.clone())
+        };
         let key = mcts::rollout_key(&sketch);
         let program = mcts::to_program(&sketch);
         let reward = match cache.get(&key) {
@@ -326,7 +380,7 @@ fn search<D: Domain + Clone>(
                     solution,
                     best: b,
                     best_program: bp,
-                } = complete::complete(program.clone(), env, cfg.params, rng, counters, deadline);
+                } = complete::complete(program.clone(), env, params, rng, counters, deadline);
                 if b > best || best_program.is_none() {
                     best = best.max(b);
                     best_program = bp.or(best_program);
@@ -350,10 +404,12 @@ fn search<D: Domain + Clone>(
                 b
             }
         };
-        tree.backpropagate(n, reward);
-        if !mcts::has_s(&sketch) {
-            // A terminal sketch: rolling it out again would teach nothing.
-            tree.mark_exhausted(n);
+        if let Some(n) = n {
+            tree.backpropagate(n, reward);
+            if !mcts::has_s(&sketch) {
+                // A terminal sketch: rolling it out again would teach nothing.
+                tree.mark_exhausted(n);
+            }
         }
     }
     (None, best, best_program, rollouts)

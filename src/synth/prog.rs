@@ -134,6 +134,20 @@ pub fn actions(block: &[Stmt]) -> usize {
         .sum()
 }
 
+/// The number of loops and branches.
+pub fn structures(block: &[Stmt]) -> usize {
+    block
+        .iter()
+        .map(|s| match s {
+            Stmt::While { body, .. } => 1 + structures(body),
+            Stmt::If {
+                then, otherwise, ..
+            } => 1 + structures(then) + structures(otherwise),
+            _ => 0,
+        })
+        .sum()
+}
+
 /// A path to a statement: for every enclosing compound statement, its index in its block and which
 /// of its blocks (0: the loop body or the `then` branch, 1: the `else` branch); then the index in the
 /// innermost block.

@@ -203,7 +203,7 @@ fn the_synthesizers_runs_agree_with_the_interpreter() {
             let mut b = a.clone();
             let o = regusc::eval::run(&p, &mut a, regusc::eval::Limits::default());
             let mut prog = sk.clone();
-            let r = exec::run(&mut prog, &mut b, &table, false);
+            let r = exec::run(&mut prog, &mut b, &table, exec::Mode::Forced);
             let Stop::Done(t) = r.stop else {
                 panic!("{name}: a program without holes stopped at {:?}", r.stop)
             };
@@ -240,4 +240,33 @@ fn sub_goals_are_reached_in_turn() {
     k.skill(mv, &[]);
     k.skill(pick, &[0]);
     assert_eq!(k.status(), Some(regusc::domain::Termination::Goal));
+}
+
+#[test]
+fn the_ablations_of_table_1_search_too() {
+    use regusc::synth::Strategy;
+    // Each strategy finds a topOff program for one search seed; plain enumeration evaluates many more
+    // programs than the reward-guided search to get there.
+    let mut evaluated = Vec::new();
+    for strategy in [
+        Strategy::Regus,
+        Strategy::EnumSProg,
+        Strategy::SketEnumR,
+        Strategy::EnumR,
+        Strategy::EnumS,
+    ] {
+        let cfg = Config {
+            strategy,
+            seeds: 1,
+            rounds: 1,
+            holdout: 20,
+            ..config()
+        };
+        let r = run_synth(Task::TopOff, &cfg);
+        assert!(r.source.is_some(), "{strategy:?} found nothing");
+        evaluated.push((strategy, r.counters.programs));
+    }
+    let regus = evaluated[0].1;
+    let enum_s = evaluated[4].1;
+    assert!(enum_s > 10 * regus, "{evaluated:?}");
 }
