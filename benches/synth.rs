@@ -98,7 +98,13 @@ fn main() {
         ("enum-s", Strategy::EnumS),
     ];
     print!("{:<13}", "strategy");
-    let tasks = [Task::FourCorners, Task::TopOff, Task::StairClimber, Task::Maze, Task::CleanHouse];
+    let tasks = [
+        Task::FourCorners,
+        Task::TopOff,
+        Task::StairClimber,
+        Task::Maze,
+        Task::CleanHouse,
+    ];
     for t in tasks {
         print!(" {:>13}", t.name());
     }
@@ -111,7 +117,8 @@ fn main() {
                 k.reset_seed(seed);
                 k
             };
-            let validate = |_: &str, seeds: std::ops::Range<u64>| -> Vec<f64> { seeds.map(|_| 1.0).collect() };
+            // No held-out validation in this table (`holdout: 0`): only the time to a program counts.
+            let validate = |_: &str, _: std::ops::Range<u64>| -> Vec<f64> { Vec::new() };
             let cfg = Config {
                 strategy,
                 rounds: 1,
