@@ -5,7 +5,7 @@ use crate::check::{self, CheckOptions};
 use crate::diag::{self, ColorChoice, Diagnostic};
 use crate::ir::Program;
 use crate::resolve::{self, LoadedModule, Loader};
-use crate::span::{FileId, SourceMap, Span};
+use crate::span::{FileId, SourceMap};
 use std::path::{Path, PathBuf};
 
 #[derive(Default)]
@@ -109,12 +109,7 @@ impl Session {
                 None => loaded.diagnostics.push(unknown_env(env)),
             }
         }
-        let (program, check_diags) = check::check(
-            &loaded.modules,
-            env_info,
-            Span::new(main, 0, 0),
-            self.options,
-        );
+        let (program, check_diags) = check::check(&loaded.modules, env_info, self.options);
         let mut diagnostics = loaded.diagnostics;
         diagnostics.extend(check_diags);
         diagnostics.sort_by_key(|d| d.span().map(|s| (s.file, s.start)));

@@ -93,7 +93,7 @@ impl Scope {
     }
 }
 
-struct Checker<'a> {
+struct Checker {
     errors: Vec<CheckError>,
     scope: Scope,
     opts: CheckOptions,
@@ -102,14 +102,12 @@ struct Checker<'a> {
     params: Vec<(String, String)>,
     /// Calls made by the procedure being checked: (callee index, span).
     calls: Vec<(u32, Span)>,
-    _m: std::marker::PhantomData<&'a ()>,
 }
 
 /// Check loaded modules against a domain. `env` is the domain named by `--env`, if any.
 pub fn check(
     modules: &[LoadedModule],
     env: Option<&'static DomainInfo>,
-    env_span: Span,
     opts: CheckOptions,
 ) -> (Option<Program>, Vec<Diagnostic>) {
     let mut c = Checker {
@@ -125,7 +123,6 @@ pub fn check(
         domain: env,
         params: Vec::new(),
         calls: Vec::new(),
-        _m: std::marker::PhantomData,
     };
     // 1. The domain: from --env and from the modules that declare one; they must agree.
     for m in modules {
@@ -143,7 +140,6 @@ pub fn check(
             }
         }
     }
-    let _ = env_span;
     // 2. Declarations (only in domain modules), then procedure signatures from every module.
     for m in modules {
         let is_domain = m.ast.items.iter().any(|i| matches!(i, Item::Domain(..)));
@@ -242,7 +238,7 @@ pub fn check(
     (program, diags)
 }
 
-impl Checker<'_> {
+impl Checker {
     fn declare_domain(&mut self, m: &LoadedModule) {
         let info = m.ast.items.iter().find_map(|i| match i {
             Item::Domain(n, _) => find_domain(&n.name),

@@ -492,19 +492,7 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
         if self.params.structures != Structures::None
             && prog::structures(prog) < self.params.max_structures
         {
-            let n = self.env.table.instances.len() as u16;
-            let lits = (0..n).flat_map(|inst| {
-                [
-                    Lit {
-                        inst,
-                        negated: false,
-                    },
-                    Lit {
-                        inst,
-                        negated: true,
-                    },
-                ]
-            });
+            let lits = prog::literals(self.env.table.instances.len());
             for lit in lits {
                 let mut shapes = vec![Stmt::If {
                     cond: lit,

@@ -170,20 +170,7 @@ impl Vocabulary {
     }
 
     pub fn literals(&self) -> Vec<Lit> {
-        (0..self.instances.len() as u16)
-            .flat_map(|inst| {
-                [
-                    Lit {
-                        inst,
-                        negated: false,
-                    },
-                    Lit {
-                        inst,
-                        negated: true,
-                    },
-                ]
-            })
-            .collect()
+        prog::literals(self.instances.len())
     }
 
     fn names(&self) -> Names<'_> {

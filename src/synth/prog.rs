@@ -77,6 +77,24 @@ impl Lit {
     }
 }
 
+/// Every literal over `n` predicate instances: each instance, then its negation.
+pub fn literals(n: usize) -> Vec<Lit> {
+    (0..n as u16)
+        .flat_map(|inst| {
+            [
+                Lit {
+                    inst,
+                    negated: false,
+                },
+                Lit {
+                    inst,
+                    negated: true,
+                },
+            ]
+        })
+        .collect()
+}
+
 /// What a hole will become.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum HoleKind {
