@@ -1,139 +1,158 @@
-//! Synthesis: `cargo bench --bench synth` prints, per Karel task, the time `regusc synth` takes with its
-//! default settings (search seed 0), what it evaluated, and how well the program generalizes.
+//! Synthesis: `cargo bench --bench synth` runs `regusc synth`'s search on all eight Karel tasks, with
+//! every strategy of the paper's Table 1, and writes a Markdown table (`bench/synth.md` unless
+//! `--out FILE` says otherwise; `--budget SECS` bounds each cell, default 60; `--tasks a,b` and
+//! `--strategies x,y` pick rows).
 //!
-//! The paper's Table 1 (Python, the authors' machine) and the artifact rebuilt on a 2-core machine like
-//! ours are printed beside it for orientation; they were not measured in this run.
+//! ReGuS rows run the command line's defaults: held-out validation on 1000 seeds and rounds that
+//! add a failing held-out seed. The ablation rows search the same five seeds and are validated the
+//! same way, but get no rounds: they answer how fast a strategy reaches a full-reward program.
+//! The paper's Table 1 (Python, the authors' machine) and the artifact rebuilt on a 2-core machine
+//! like ours are copied beside them for orientation; they were not measured in this run.
 
-use rayon::prelude::*;
-use regusc::domain::Domain;
-use regusc::karel::{Karel, Task, KAREL};
-use regusc::session::Session;
-use regusc::synth::{self, Config, Strategy, Vocabulary};
+use regusc::karel::{self, Task};
+use regusc::synth::{self, Strategy};
+use std::fmt::Write;
+use std::time::{Duration, Instant};
+
+const STRATEGIES: [(&str, Strategy); 5] = [
+    ("regus", Strategy::Regus),
+    ("enum-s+prog", Strategy::EnumSProg),
+    ("sket+enum-r", Strategy::SketEnumR),
+    ("enum-r", Strategy::EnumR),
+    ("enum-s", Strategy::EnumS),
+];
+
+/// Paper Table 1 (ReGuS, EnumS+ReGuS_Prog, EnumS rows) and the artifact rebuilt here, in seconds.
+fn reference(task: Task, strategy: Strategy) -> &'static str {
+    use Task::*;
+    match (strategy, task) {
+        (Strategy::Regus, StairClimber) => "22.02 / 90",
+        (Strategy::Regus, FourCorners) => "3.52 / 1.3",
+        (Strategy::Regus, TopOff) => "2.85 / 1.4",
+        (Strategy::Regus, Maze) => "124.83 / 232",
+        (Strategy::Regus, CleanHouse) => "537.67 / 743",
+        (Strategy::Regus, Harvester) => "171.38 / 452",
+        (Strategy::Regus, DoorKey) => "2623.51 / –",
+        (Strategy::Regus, Seeder) => "259.54 / 801",
+        (Strategy::EnumSProg, StairClimber) => "20.13",
+        (Strategy::EnumSProg, FourCorners) => "3.76",
+        (Strategy::EnumSProg, TopOff) => "3.10",
+        (Strategy::EnumSProg, Maze) => "135.04",
+        (Strategy::EnumSProg, CleanHouse) => "890.12",
+        (Strategy::EnumSProg, Harvester) => "1262.79",
+        (Strategy::EnumSProg, DoorKey) => "> 7200",
+        (Strategy::EnumSProg, Seeder) => "1599.97",
+        (Strategy::EnumS, FourCorners) => "1170.82",
+        (Strategy::EnumS, TopOff) => "1609.06",
+        (Strategy::EnumS, Maze) => "3611.09",
+        (Strategy::EnumS, _) => "> 7200",
+        _ => "",
+    }
+}
+
+struct Args {
+    out: String,
+    budget: f64,
+    tasks: Vec<Task>,
+    strategies: Vec<(&'static str, Strategy)>,
+}
+
+fn args() -> Args {
+    let mut a = Args {
+        out: "bench/synth.md".to_string(),
+        budget: 60.0,
+        tasks: Task::ALL.to_vec(),
+        strategies: STRATEGIES.to_vec(),
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        match flag.as_str() {
+            "--out" => a.out = it.next().unwrap_or(a.out),
+            "--budget" => a.budget = it.next().and_then(|b| b.parse().ok()).unwrap_or(a.budget),
+            "--tasks" => {
+                let names = it.next().unwrap_or_default();
+                a.tasks = names.split(',').filter_map(Task::from_name).collect();
+            }
+            "--strategies" => {
+                let names = it.next().unwrap_or_default();
+                a.strategies = STRATEGIES
+                    .iter()
+                    .copied()
+                    .filter(|(n, _)| names.split(',').any(|x| x == *n))
+                    .collect();
+            }
+            _ => {} // `cargo bench` passes `--bench`.
+        }
+    }
+    a
+}
 
 fn main() {
-    let mut s = Session::with_env("karel");
-    let id = s.add_source("empty.regus", "");
-    let decls = s.compile(id).program.expect("empty program").declarations;
-    let vocab = Vocabulary::new(&decls, &KAREL);
-    println!("regusc synth, Karel, search seed 0, default settings (release build)\n");
-    println!(
-        "{:<13} {:>7} {:>9} {:>10} {:>12} {:>8} {:>9}   {:>10} {:>10}",
-        "task",
-        "found",
-        "seconds",
-        "programs",
-        "env steps",
-        "rounds",
-        "held-out",
-        "paper (s)",
-        "artifact"
+    let a = args();
+    let vocab = karel::synth::vocabulary();
+    let started = Instant::now();
+    let mut table = String::new();
+    let _ = writeln!(
+        table,
+        "| task | strategy | found | seconds | rounds | rollouts | programs | env steps | held-out success | paper / artifact (s) |"
     );
-    // Paper Table 1 (ReGuS row) and the artifact rebuilt here (spec/synthesis.md), in seconds.
-    let reference = [
-        (Task::FourCorners, "3.52", "1.3"),
-        (Task::TopOff, "2.85", "1.4"),
-        (Task::StairClimber, "22.02", "90"),
-        (Task::Maze, "124.83", "232"),
-        (Task::CleanHouse, "537.67", "743"),
-        (Task::Harvester, "171.38", "452"),
-        (Task::Seeder, "259.54", "801"),
-        (Task::DoorKey, "2623.51", "-"),
-    ];
-    for (task, paper, artifact) in reference {
-        let make = |seed: u64| {
-            let mut k = Karel::new(task);
-            k.reset_seed(seed);
-            k
-        };
-        let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
-            let mut s = Session::with_env("karel");
-            let id = s.add_source("synthesized.regus", source);
-            let p = s.compile(id).program.expect("synthesized programs compile");
-            seeds
-                .into_par_iter()
-                .map(|seed| {
-                    regusc::eval::run(&p, &mut make(seed), regusc::eval::Limits::default()).reward
-                })
-                .collect()
-        };
-        let hard = matches!(task, Task::Seeder | Task::DoorKey);
-        let mut cfg = Config {
-            seeds: if task == Task::Harvester { 1 } else { 5 },
-            timeout: Some(std::time::Duration::from_secs(if hard { 120 } else { 60 })),
-            ..Config::default()
-        };
-        if task == Task::DoorKey {
-            cfg.sub_goals = vec![0.5];
-        }
-        if hard {
-            cfg.params.lambda = 0.2;
-            cfg.params.pops = 600;
-            cfg.params.pops_multi_loop = 3500;
-        }
-        let r = synth::synthesize(&vocab, &KAREL, &make, &validate, &cfg, &mut |_| {});
-        let held = r.validation.as_ref().map_or("-".to_string(), |v| {
-            format!("{:.1}%", v.success_rate * 100.0)
-        });
-        println!(
-            "{:<13} {:>7} {:>9.3} {:>10} {:>12} {:>8} {:>9}   {:>10} {:>10}",
-            task.name(),
-            if r.source.is_some() { "yes" } else { "no" },
-            r.elapsed.as_secs_f64(),
-            r.counters.programs,
-            r.counters.env_steps,
-            r.rounds,
-            held,
-            paper,
-            artifact
-        );
-    }
-
-    // The ablations of Table 1: each strategy, 30 s at most, one round, search seed 0.
-    println!("\nthe ablations of the paper's Table 1 (seconds to a program on the 5 search seeds; 30 s budget)\n");
-    let strategies = [
-        ("regus", Strategy::Regus),
-        ("enum-s+prog", Strategy::EnumSProg),
-        ("sket+enum-r", Strategy::SketEnumR),
-        ("enum-r", Strategy::EnumR),
-        ("enum-s", Strategy::EnumS),
-    ];
-    print!("{:<13}", "strategy");
-    let tasks = [
-        Task::FourCorners,
-        Task::TopOff,
-        Task::StairClimber,
-        Task::Maze,
-        Task::CleanHouse,
-    ];
-    for t in tasks {
-        print!(" {:>13}", t.name());
-    }
-    println!();
-    for (name, strategy) in strategies {
-        print!("{name:<13}");
-        for task in tasks {
-            let make = |seed: u64| {
-                let mut k = Karel::new(task);
-                k.reset_seed(seed);
-                k
+    let _ = writeln!(table, "|---|---|---|---:|---:|---:|---:|---:|---:|---|");
+    for &task in &a.tasks {
+        for &(name, strategy) in &a.strategies {
+            let make = karel::synth::environment(task);
+            let validate = karel::synth::validator(task);
+            let mut cfg = karel::synth::config(task);
+            cfg.strategy = strategy;
+            cfg.timeout = Some(Duration::from_secs_f64(a.budget));
+            if strategy != Strategy::Regus {
+                cfg.rounds = 1;
+            }
+            let r = synth::synthesize(&vocab, &karel::KAREL, &make, &validate, &cfg, &mut |_| {});
+            let held = r.validation.as_ref().map_or("–".to_string(), |v| {
+                format!("{:.1}%", v.success_rate * 100.0)
+            });
+            let found = match (&r.source, r.timed_out) {
+                (Some(_), _) => "yes",
+                (None, true) => "timeout",
+                (None, false) => "budget",
             };
-            // No held-out validation in this table (`holdout: 0`): only the time to a program counts.
-            let validate = |_: &str, _: std::ops::Range<u64>| -> Vec<f64> { Vec::new() };
-            let cfg = Config {
-                strategy,
-                rounds: 1,
-                holdout: 0,
-                timeout: Some(std::time::Duration::from_secs(30)),
-                ..Config::default()
-            };
-            let r = synth::synthesize(&vocab, &KAREL, &make, &validate, &cfg, &mut |_| {});
-            let cell = if r.source.is_some() {
+            let seconds = if r.source.is_some() {
                 format!("{:.3}", r.elapsed.as_secs_f64())
             } else {
-                ">30".to_string()
+                format!("> {:.0}", r.elapsed.as_secs_f64())
             };
-            print!(" {cell:>13}");
+            let row = format!(
+                "| {} | {name} | {found} | {seconds} | {} | {} | {} | {} | {held} | {} |",
+                task.name(),
+                r.rounds,
+                r.rollouts,
+                r.counters.programs,
+                r.counters.env_steps,
+                reference(task, strategy)
+            );
+            println!("{row}");
+            let _ = writeln!(table, "{row}");
         }
-        println!();
+    }
+    let threads = rayon::current_num_threads();
+    let text = format!(
+        "# `regusc synth` on the eight Karel tasks\n\n\
+         Written by `cargo bench --bench synth -- --budget {}` (release build, search seed 0, {threads} \
+         threads, {:.0} s in all). Each cell has a budget of {} s. ReGuS runs the command line's \
+         defaults, with rounds of held-out validation (1000 seeds); the ablations search once. \
+         `seconds` is the time to a program of reward 1 on the search seeds (for ReGuS: to the last \
+         round's); `held-out success` is that program's on seeds 100000..101000 (leaving out any \
+         that joined the search seeds). The last column is the paper's Table 1 (Python, the \
+         authors' machine) and the artifact rebuilt on a 2-core machine like ours; not measured here.\n\n{table}",
+        a.budget,
+        started.elapsed().as_secs_f64(),
+        a.budget
+    );
+    if let Some(dir) = std::path::Path::new(&a.out).parent() {
+        let _ = std::fs::create_dir_all(dir);
+    }
+    match std::fs::write(&a.out, text) {
+        Ok(()) => println!("\nwrote {}", a.out),
+        Err(e) => eprintln!("cannot write {}: {e}", a.out),
     }
 }

@@ -2,14 +2,15 @@
 
 use super::{print_plain, Ctx, Format};
 use crate::diag::Diagnostic;
-use crate::domain::Domain;
-use crate::karel::{Karel, Task, KAREL};
+use crate::karel::{self, Task, KAREL};
 use crate::session::Session;
-use crate::synth::{self, Config, Synthesis, Vocabulary};
-use rayon::prelude::*;
+use crate::synth::curve::Curve;
+use crate::synth::{self, Config, Synthesis};
 use serde_json::json;
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Duration;
 
 #[derive(clap::Args, Debug)]
@@ -48,17 +49,32 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 1000)]
     pub holdout: u64,
     /// Rounds of: validate, add a failing held-out seed to the search seeds, search again.
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 20)]
     pub rounds: usize,
+    /// The exploration constant Cp of the tree search over sketches.
+    #[arg(long, default_value_t = 0.2)]
+    pub cp: f64,
+    /// The value term of a sketch's score: the best rollout below it (the artifact) or the mean
+    /// (the paper's UCT).
+    #[arg(long, value_enum, default_value_t = UctArg::Best)]
+    pub uct: UctArg,
+    /// Worker threads for held-out validation (default: one per core). The program found does
+    /// not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
     /// Complete this sketch (a program with `??` holes) instead of searching for one.
     #[arg(long, value_name = "FILE")]
     pub sketch: Option<PathBuf>,
     /// The search: ReGuS, or one of the ablations of the paper's Table 1.
     #[arg(long, value_enum, default_value_t = StrategyArg::Regus)]
     pub strategy: StrategyArg,
-    /// Write the learning curve (best reward against environment steps, one row per rollout) as CSV.
+    /// Write the learning curve (best reward against environment steps and seconds, one row per
+    /// rollout): JSON if FILE ends in `.json`, CSV otherwise.
     #[arg(long, value_name = "FILE")]
     pub curve: Option<PathBuf>,
+    /// Draw the learning curve as an SVG plot.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -79,6 +95,12 @@ pub enum StrategyArg {
     /// Top-down enumeration by size alone.
     #[value(name = "enum-s")]
     EnumS,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum UctArg {
+    Best,
+    Mean,
 }
 
 impl From<StrategyArg> for synth::Strategy {
@@ -106,13 +128,21 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         );
         return 2;
     }
-    // The declarations as the checker sees them.
-    let mut s = Session::with_env("karel");
-    let id = s.add_source("<synth>", "");
-    let Some(decls) = s.compile(id).program.map(|p| p.declarations) else {
-        return 1;
-    };
-    let vocab = Vocabulary::new(&decls, &KAREL);
+    if !(a.cp.is_finite() && a.cp >= 0.0) {
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0509", "bad --cp").with_hint("give a number of 0 or more"),
+        );
+        return 2;
+    }
+    if a.threads == Some(0) {
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0507", "bad --threads").with_hint("give at least 1"),
+        );
+        return 2;
+    }
+    let vocab = karel::synth::vocabulary();
     let sketch = match &a.sketch {
         None => None,
         Some(path) => {
@@ -142,13 +172,8 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
             }
         }
     };
-    let hard = matches!(task, Task::Seeder | Task::DoorKey);
-    let mut params = synth::complete::Params::default();
-    if hard {
-        params.lambda = 0.2;
-        params.pops = 600;
-        params.pops_multi_loop = 3500;
-    }
+    let defaults = karel::synth::config(task);
+    let mut params = defaults.params;
     if let Some(p) = a.pops {
         params.pops = p;
         params.pops_multi_loop = p;
@@ -159,9 +184,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
     let cfg = Config {
         strategy: a.strategy.into(),
         seed: a.seed,
-        seeds: a
-            .seeds
-            .unwrap_or(if task == Task::Harvester { 1 } else { 5 }),
+        seeds: a.seeds.unwrap_or(defaults.seeds),
         rollouts: a.rollouts,
         max_loops: a.max_loops,
         params,
@@ -171,41 +194,24 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         rounds: a.rounds,
         sketch,
         // The artifact reaches doorKey's key (0.5) first, then the target.
-        sub_goals: if task == Task::DoorKey {
-            vec![0.5]
-        } else {
-            Vec::new()
+        sub_goals: defaults.sub_goals,
+        cp: a.cp,
+        uct: match a.uct {
+            UctArg::Best => synth::mcts::UctValue::Best,
+            UctArg::Mean => synth::mcts::UctValue::Mean,
         },
+        cancel: Some(interrupt_flag()),
     };
-    let make = |seed: u64| {
-        let mut k = Karel::new(task);
-        k.reset_seed(seed);
-        k
-    };
-    let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
-        let mut s = Session::with_env("karel");
-        let id = s.add_source("<synthesized>", source);
-        let Some(program) = s.compile(id).program else {
-            return seeds.map(|_| f64::NEG_INFINITY).collect();
-        };
-        seeds
-            .into_par_iter()
-            .map_init(
-                || Karel::new(task),
-                |k, seed| {
-                    k.reset_seed(seed);
-                    crate::eval::run(&program, k, crate::eval::Limits::default()).reward
-                },
-            )
-            .collect()
-    };
+    let make = karel::synth::environment(task);
+    let validate = karel::synth::validator(task);
     let show = std::io::stderr().is_terminal() && a.format == Format::Human;
-    let mut curve: Vec<synth::Progress> = Vec::new();
+    let mut curve = Curve::default();
     let mut progress = |p: &synth::Progress| {
-        curve.push(*p);
+        curve.push(p);
         if show {
             err!(
-                "\r  rollouts {:>4}  best {:.3}  programs {:>8}  env steps {:>10}  {:>6.1} s ",
+                "\r  round {:>2}  rollouts {:>4}  best {:.3}  programs {:>8}  env steps {:>10}  {:>6.1} s ",
+                p.round,
                 p.rollouts,
                 p.best,
                 p.counters.programs,
@@ -214,24 +220,33 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
             );
         }
     };
-    let result = synth::synthesize(&vocab, &KAREL, &make, &validate, &cfg, &mut progress);
+    let mut run = || synth::synthesize(&vocab, &KAREL, &make, &validate, &cfg, &mut progress);
+    let result = match a.threads {
+        None => run(),
+        Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
+            Ok(pool) => pool.install(run),
+            Err(_) => run(),
+        },
+    };
     if show {
         errln!();
     }
     let text = program_text(&a, task, &result);
+    let title = format!("regusc synth --task {} --seed {}", task.name(), a.seed);
+    let mut files = Vec::new();
     if let Some(path) = &a.curve {
-        let mut csv = String::from("rollout,environment_steps,programs,best_reward,seconds\n");
-        for p in &curve {
-            csv.push_str(&format!(
-                "{},{},{},{},{:.6}\n",
-                p.rollouts,
-                p.counters.env_steps,
-                p.counters.programs,
-                p.best,
-                p.elapsed.as_secs_f64()
-            ));
-        }
-        if let Err(e) = std::fs::write(path, csv) {
+        let body = if path.extension().is_some_and(|e| e == "json") {
+            format!("{}\n", curve.to_json())
+        } else {
+            curve.to_csv()
+        };
+        files.push((path, body));
+    }
+    if let Some(path) = &a.plot {
+        files.push((path, curve.to_svg(&title)));
+    }
+    for (path, body) in files {
+        if let Err(e) = std::fs::write(path, body) {
             print_plain(
                 ctx,
                 &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", path.display())),
@@ -258,6 +273,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
                 "search_reward": result.search_reward,
                 "holdout": result.validation.as_ref().map(|v| json!({
                     "seeds": format!("{}..{}", v.seeds.start, v.seeds.end),
+                    "counted": v.counted,
                     "mean_reward": v.mean_reward,
                     "success_rate": v.success_rate,
                 })),
@@ -267,10 +283,8 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
                 "rollouts": result.rollouts,
                 "rounds": result.rounds,
                 "timed_out": result.timed_out,
-                "curve": curve
-                    .iter()
-                    .map(|p| json!({ "environment_steps": p.counters.env_steps, "best_reward": p.best }))
-                    .collect::<Vec<_>>(),
+                "cancelled": result.cancelled,
+                "curve": curve.to_json(),
             });
             outln!("{v}");
         }
@@ -288,7 +302,25 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
             }
         }
     }
-    u8::from(result.source.is_none())
+    if result.cancelled {
+        130
+    } else {
+        u8::from(result.source.is_none())
+    }
+}
+
+/// Raised by the first Ctrl-C: the search stops and the best program so far is written. A second
+/// Ctrl-C ends the process at once.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = flag.clone();
+    // Fails only when a handler is already installed (a second synthesis in one process).
+    let _ = ctrlc::set_handler(move || {
+        if f.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+    });
+    flag
 }
 
 /// The program with a header that says how it was found and how well it does.
@@ -304,20 +336,38 @@ fn program_text(a: &SynthArgs, task: Task, r: &Synthesis) -> String {
         task.name(),
         a.seed
     )];
+    let stopped = if r.cancelled {
+        " before Ctrl-C"
+    } else if r.timed_out {
+        " before the timeout"
+    } else {
+        " within the budget"
+    };
     match (&r.source, &r.validation) {
         (Some(_), Some(v)) => {
             header.push(format!("// Reward 1 on the search seeds {seeds}."));
+            let joined = (v.seeds.end - v.seeds.start) as usize - v.counted;
             header.push(format!(
-                "// Held-out seeds {}..{}: success {:.1}%, mean reward {:.3}.",
+                "// Held-out seeds {}..{}{}: success {:.1}%, mean reward {:.3}.",
                 v.seeds.start,
                 v.seeds.end,
+                if joined > 0 {
+                    format!(" (the {} that joined the search seeds left out)", joined)
+                } else {
+                    String::new()
+                },
                 v.success_rate * 100.0,
                 v.mean_reward
             ));
+            if v.success_rate < 1.0 {
+                header.push(format!(
+                    "// NOT GENERAL: it fails on held-out seed {}, and no later round did better{stopped}.",
+                    v.first_failure.unwrap_or_default()
+                ));
+            }
         }
         _ => header.push(format!(
-            "// PARTIAL: no program reached the goal on the search seeds {seeds}{}; the best mean reward was {:.3}.",
-            if r.timed_out { " before the timeout" } else { " within the budget" },
+            "// PARTIAL: no program reached the goal on the search seeds {seeds}{stopped}; the best mean reward was {:.3}.",
             r.search_reward
         )),
     }

@@ -6,6 +6,7 @@
 //! nanoseconds.
 
 pub mod render;
+pub mod synth;
 pub mod tasks;
 pub mod world;
 

@@ -4,13 +4,34 @@
 //! (ACTION-LAZYBRANCH, IF-ERASE, IF-MERGE of Fig. 10).
 
 use super::exec::{self, Mode, Stop, Table};
-use super::prog::{self, Abs, HoleKind, Lit, Path, Stmt};
+use super::prog::{self, Abs, HoleKind, Path, Stmt};
+use super::rules;
 use crate::domain::{Domain, Termination};
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+use std::sync::atomic::{AtomicBool, Ordering as AtomicOrdering};
 use std::time::Instant;
+
+/// When a search must stop early: a wall-clock deadline, or a flag another thread raises (Ctrl-C).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Budget<'a> {
+    pub deadline: Option<Instant>,
+    pub cancel: Option<&'a AtomicBool>,
+}
+
+impl Budget<'_> {
+    /// True once the deadline has passed or the flag is raised.
+    pub fn now(&self) -> bool {
+        self.cancelled() || self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    pub fn cancelled(&self) -> bool {
+        self.cancel.is_some_and(|c| c.load(AtomicOrdering::Relaxed))
+    }
+}
 
 /// The completer's knobs (the artifact's defaults in [`Params::default`]).
 #[derive(Clone, Copy, Debug)]
@@ -68,6 +89,13 @@ pub struct Env<'a, D> {
     pub goals: &'a [f64],
     /// Pairs of action indices that undo each other (`turnLeft`/`turnRight`, `pickUp`/`put`).
     pub inverse: &'a [(u16, u16)],
+}
+
+impl Counters {
+    pub fn add(&mut self, other: Counters) {
+        self.programs += other.programs;
+        self.env_steps += other.env_steps;
+    }
 }
 
 /// Counters over a whole synthesis.
@@ -145,13 +173,13 @@ struct Search<'e, 'a, D> {
 }
 
 /// Complete `sketch` (statements with `Hole(Block)` holes). Deterministic given `rng`'s state.
-pub fn complete<D: Domain + Clone>(
+pub fn complete<D: Domain + Clone + Send + Sync>(
     sketch: Vec<Stmt>,
     env: &Env<'_, D>,
     params: Params,
     rng: &mut ChaCha8Rng,
     counters: &mut Counters,
-    deadline: Option<Instant>,
+    stop: &Budget,
 ) -> Completion {
     let goals: Vec<f64> = if env.goals.is_empty() {
         vec![1.0]
@@ -200,7 +228,7 @@ pub fn complete<D: Domain + Clone>(
             }
         }
         while pops < budget {
-            if deadline.is_some_and(|d| Instant::now() >= d) {
+            if stop.now() {
                 break 'stages;
             }
             pops += 1;
@@ -208,8 +236,14 @@ pub fn complete<D: Domain + Clone>(
                 break 'stages;
             };
             let children = s.expand(c, rng);
-            for (prog, search) in children {
-                if let Some(found) = s.consider(prog, search) {
+            // The children run in parallel; they are considered in order, so the search does not
+            // depend on the number of threads.
+            let evaluated: Vec<(Verdict, Counters)> = children
+                .into_par_iter()
+                .map(|(prog, search)| s.evaluate(prog, search))
+                .collect();
+            for e in evaluated {
+                if let Some(found) = s.consider_evaluated(e) {
                     if s.next_stage(&goals, &mut stage, &staged) {
                         // A sub-goal on every seed: search on from this program, with a new queue.
                         start = Some(found);
@@ -237,7 +271,7 @@ fn count_loops(block: &[Stmt]) -> usize {
         .sum()
 }
 
-impl<D: Domain + Clone> Search<'_, '_, D> {
+impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     /// After a success: move on to the next goal if there is one (clearing the queue).
     fn next_stage(
         &mut self,
@@ -267,9 +301,29 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
     /// received a skill is merged into the main path when it can be (IF-MERGE); a loop body whose
     /// loop has moved the agent and would go on is closed (the artifact's loop-closing rule).
     fn consider(&mut self, prog: Vec<Stmt>, search: usize) -> Option<Vec<Stmt>> {
-        let mut pending = vec![(prog, search)];
-        while let Some((prog, search)) = pending.pop() {
-            match self.evaluate(prog, search) {
+        let evaluated = self.evaluate(prog, search);
+        self.consider_evaluated(evaluated)
+    }
+
+    /// [`Search::consider`] for a candidate already evaluated (children are evaluated in parallel,
+    /// then considered in order).
+    fn consider_evaluated(&mut self, (verdict, cost): (Verdict, Counters)) -> Option<Vec<Stmt>> {
+        self.counters.add(cost);
+        let mut pending: Vec<(Vec<Stmt>, usize)> = Vec::new();
+        let mut next = Some(verdict);
+        loop {
+            let verdict = match next.take() {
+                Some(v) => v,
+                None => {
+                    let Some((prog, search)) = pending.pop() else {
+                        break;
+                    };
+                    let (v, cost) = self.evaluate(prog, search);
+                    self.counters.add(cost);
+                    v
+                }
+            };
+            match verdict {
                 Verdict::Fail => {}
                 Verdict::Success { prog, mean } => {
                     self.note_best(&prog, mean);
@@ -287,7 +341,7 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
                         ..
                     } = &stop
                     {
-                        if let Some(merged) = merge(&prog, path) {
+                        if let Some(merged) = rules::if_merge(&prog, path) {
                             pending.push((merged, search));
                             continue;
                         }
@@ -340,8 +394,21 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
 
     /// Run a candidate on the search seed (inferring conditions) and on the others (forced), and
     /// classify it as the artifact does.
-    fn evaluate(&mut self, mut prog: Vec<Stmt>, mut search: usize) -> Verdict {
-        self.counters.programs += 1;
+    fn evaluate(&self, prog: Vec<Stmt>, search: usize) -> (Verdict, Counters) {
+        let mut cost = Counters {
+            programs: 1,
+            env_steps: 0,
+        };
+        let verdict = self.run_candidate(prog, search, &mut cost);
+        (verdict, cost)
+    }
+
+    fn run_candidate(
+        &self,
+        mut prog: Vec<Stmt>,
+        mut search: usize,
+        cost: &mut Counters,
+    ) -> Verdict {
         let n = self.starts.len();
         let goal = self.goal - 1e-9;
         for _ in 0..=n {
@@ -355,7 +422,7 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
                 Mode::Record
             };
             let run = exec::run(&mut prog, &mut d, self.env.table, mode);
-            self.counters.env_steps += run.skills;
+            cost.env_steps += run.skills;
             let reached = match &run.stop {
                 Stop::Done(Termination::Failure) => return Verdict::Fail,
                 Stop::Done(_) if run.reward < goal => return Verdict::Fail,
@@ -378,7 +445,7 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
                     Mode::Forced
                 };
                 let r = exec::run(&mut copy, &mut d, self.env.table, mode);
-                self.counters.env_steps += r.skills;
+                cost.env_steps += r.skills;
                 match r.stop {
                     Stop::Done(Termination::Failure) => return Verdict::Fail,
                     Stop::Done(_) if r.reward < goal => return Verdict::Fail,
@@ -517,9 +584,8 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
         out
     }
 
-    /// At a breakpoint: for every literal that holds now but not in the skill call's precondition,
-    /// a branch `if (ℓ) { a; ?? }` before the call, one per skill `a`; and where `a` is the call
-    /// itself, the call with its precondition widened instead (IF-ERASE).
+    /// At a breakpoint: IF-ERASE (the call itself, its precondition widened), then
+    /// ACTION-LAZYBRANCH (a branch before the call, for every literal and skill).
     fn branch(
         &self,
         prog: &[Stmt],
@@ -527,181 +593,10 @@ impl<D: Domain + Clone> Search<'_, '_, D> {
         state: u64,
         rng: &mut ChaCha8Rng,
     ) -> Vec<Vec<Stmt>> {
-        let mut base = prog.to_vec();
-        let Some(Stmt::Act {
-            action: at, pre, ..
-        }) = prog::stmt_at(&mut base, path).cloned()
-        else {
-            return Vec::new();
-        };
         let n = self.env.table.instances.len();
-        let mut out = Vec::new();
-        // IF-ERASE: the same call in both branches.
-        let mut erased = prog.to_vec();
-        if let Some(Stmt::Act { pre, .. }) = prog::stmt_at(&mut erased, path) {
-            *pre = pre.join(Abs::of_state(state, n));
-            out.push(erased);
-        }
+        let mut out: Vec<Vec<Stmt>> = rules::if_erase(prog, path, state, n).into_iter().collect();
         let actions = self.actions(None, rng);
-        for inst in 0..n as u16 {
-            let bit = 1u64 << inst;
-            if pre.known & bit == 0 || (pre.value ^ state) & bit == 0 {
-                continue;
-            }
-            let lit = Lit {
-                inst,
-                negated: state & bit == 0,
-            };
-            for &a in &actions {
-                if a == at {
-                    continue;
-                }
-                let mut child = prog.to_vec();
-                if let Some((block, i)) = prog::block_at(&mut child, path) {
-                    block.insert(
-                        i,
-                        Stmt::If {
-                            cond: lit,
-                            then: vec![
-                                Stmt::Act {
-                                    action: a,
-                                    pre: Abs::BOTTOM,
-                                    post: Abs::BOTTOM,
-                                },
-                                Stmt::Hole(HoleKind::Branch),
-                            ],
-                            otherwise: Vec::new(),
-                        },
-                    );
-                    out.push(child);
-                }
-            }
-        }
+        out.extend(rules::action_lazybranch(prog, path, state, n, &actions));
         out
-    }
-}
-
-/// IF-MERGE: the branch whose open end is at `hole` ends in a skill call `s`; find the first later call
-/// of the same skill on the main path whose postcondition `s`'s implies. Then the branch closes there:
-/// `if (b) { S1 } else { S2 before the merge point }`, the merged call, the rest.
-fn merge(prog: &[Stmt], hole: &Path) -> Option<Vec<Stmt>> {
-    let (_, if_path) = hole.split_last()?;
-    let mut out = prog.to_vec();
-    let (block, if_index) = prog::block_at(&mut out, if_path)?;
-    let (cond, mut then) = match block.get(if_index)? {
-        Stmt::If {
-            cond,
-            then,
-            otherwise,
-        } if otherwise.is_empty() => (*cond, then.clone()),
-        _ => return None,
-    };
-    if !matches!(then.last(), Some(Stmt::Hole(HoleKind::Branch))) {
-        return None;
-    }
-    then.pop();
-    let (last_action, last_pre, last_post) = match then.last()? {
-        Stmt::Act { action, pre, post } => (*action, *pre, *post),
-        _ => return None,
-    };
-    let rest = &block[if_index + 1..];
-    let j = rest.iter().position(|s| match s {
-        Stmt::Act { action, post, .. } => *action == last_action && last_post.implies(*post),
-        _ => false,
-    })?;
-    then.pop();
-    let mut tail: Vec<Stmt> = block.split_off(if_index + 1);
-    let otherwise: Vec<Stmt> = tail.drain(..j).collect();
-    if let Some(Stmt::Act { pre, .. }) = tail.first_mut() {
-        *pre = pre.join(last_pre);
-    }
-    block[if_index] = Stmt::If {
-        cond,
-        then,
-        otherwise,
-    };
-    block.extend(tail);
-    Some(out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn act(action: u16, post: Abs) -> Stmt {
-        Stmt::Act {
-            action,
-            pre: Abs::of_state(0b01, 2),
-            post,
-        }
-    }
-
-    const COND: Lit = Lit {
-        inst: 0,
-        negated: true,
-    };
-
-    #[test]
-    fn if_merge_joins_at_the_first_matching_call() {
-        // if (not p0) { put; turnLeft; move {p1}; ?? }  turnRight; move {true}; put
-        let specific = Abs::of_state(0b10, 2);
-        let general = Abs {
-            bottom: false,
-            known: 0,
-            value: 0,
-        };
-        let prog = vec![
-            Stmt::If {
-                cond: COND,
-                then: vec![
-                    act(4, specific),
-                    act(1, specific),
-                    act(0, specific),
-                    Stmt::Hole(HoleKind::Branch),
-                ],
-                otherwise: vec![],
-            },
-            act(2, general),
-            act(0, general),
-            act(4, general),
-        ];
-        let merged = merge(&prog, &vec![(0, 0), (3, 0)]).expect("a merge point");
-        assert_eq!(
-            merged,
-            vec![
-                Stmt::If {
-                    cond: COND,
-                    then: vec![act(4, specific), act(1, specific)],
-                    otherwise: vec![act(2, general)],
-                },
-                act(0, general),
-                act(4, general),
-            ]
-        );
-    }
-
-    #[test]
-    fn no_merge_without_an_implied_postcondition() {
-        let a = Abs::of_state(0b10, 2);
-        let b = Abs::of_state(0b01, 2);
-        let prog = vec![
-            Stmt::If {
-                cond: COND,
-                then: vec![act(0, a), Stmt::Hole(HoleKind::Branch)],
-                otherwise: vec![],
-            },
-            act(0, b),
-        ];
-        assert_eq!(merge(&prog, &vec![(0, 0), (1, 0)]), None);
-        // Nor when the later call is of another skill.
-        let prog = vec![
-            Stmt::If {
-                cond: COND,
-                then: vec![act(0, a), Stmt::Hole(HoleKind::Branch)],
-                otherwise: vec![],
-            },
-            act(1, a),
-        ];
-        assert_eq!(merge(&prog, &vec![(0, 0), (1, 0)]), None);
     }
 }

@@ -2,7 +2,8 @@
 //! holes that stop the run, and — on the search seed — the inference of every skill call's pre- and
 //! postcondition and the breakpoints where a call meets a state its precondition does not admit.
 
-use super::prog::{Abs, Action, HoleKind, Lit, Path, Stmt};
+use super::prog::{Action, HoleKind, Lit, Path, Stmt};
+use super::rules;
 use crate::domain::{Domain, Id, Termination};
 use crate::ir::{Args, MAX_ARGS};
 
@@ -140,23 +141,26 @@ impl<D: Domain + ?Sized> Machine<'_, '_, D> {
                 let Some(a) = self.table.actions.get(*action as usize) else {
                     return Flow::Normal;
                 };
-                if self.mode != Mode::Forced {
+                let before = if self.mode == Mode::Forced {
+                    0
+                } else {
                     let state = self.table.state(self.domain);
+                    // ACTION-LAZYBRANCH applies here: the completer inserts the branch.
                     if self.mode == Mode::Infer && !pre.bottom && !pre.admits(state) {
                         return Flow::Stop(Stop::Breakpoint {
                             path: path.clone(),
                             state,
                         });
                     }
-                    *pre = pre.join(Abs::of_state(state, self.table.instances.len()));
-                }
+                    state
+                };
                 let mut buf = [0 as Id; MAX_ARGS];
                 let r = self.domain.skill(a.skill, a.args.resolve(&[], &mut buf));
                 self.reward += r;
                 self.skills += 1;
                 if self.mode != Mode::Forced {
                     let after = self.table.state(self.domain);
-                    *post = post.join(Abs::of_state(after, self.table.instances.len()));
+                    rules::action_hoare(pre, post, before, after, self.table.instances.len());
                 }
                 match self.domain.status() {
                     Some(t) => Flow::Stop(Stop::Done(t)),

@@ -108,6 +108,16 @@ pub fn to_program(s: &[Sk]) -> Vec<Stmt> {
     out
 }
 
+/// The value term of a node's score.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum UctValue {
+    /// The best rollout reward seen below the node (the artifact).
+    #[default]
+    Best,
+    /// The mean rollout reward below the node (the paper's UCT).
+    Mean,
+}
+
 /// One node of the search tree.
 pub struct Node {
     pub sketch: Vec<Sk>,
@@ -115,6 +125,8 @@ pub struct Node {
     pub children: Option<Vec<usize>>,
     pub visits: u32,
     pub best: f64,
+    /// The sum of the rollout rewards below the node.
+    pub total: f64,
     pub depth: u32,
     /// Nothing more to learn below this node.
     pub exhausted: bool,
@@ -129,6 +141,7 @@ pub struct Tree {
     pub depth_weight: f64,
     /// The exploration constant Cp.
     pub cp: f64,
+    pub value: UctValue,
 }
 
 impl Tree {
@@ -140,6 +153,7 @@ impl Tree {
                 children: None,
                 visits: 0,
                 best: 0.0,
+                total: 0.0,
                 depth: 0,
                 exhausted: false,
             }],
@@ -147,6 +161,7 @@ impl Tree {
             max_loops,
             depth_weight: 0.2,
             cp: 0.2,
+            value: UctValue::Best,
         }
     }
 
@@ -165,6 +180,7 @@ impl Tree {
                 children: None,
                 visits: 0,
                 best: 0.0,
+                total: 0.0,
                 depth,
                 exhausted: false,
             });
@@ -220,7 +236,11 @@ impl Tree {
             let parent_visits = f64::from(self.nodes[n].visits.max(1));
             let score = |k: usize| {
                 let c = &self.nodes[k];
-                c.best - self.depth_weight * f64::from(c.depth)
+                let value = match self.value {
+                    UctValue::Best => c.best,
+                    UctValue::Mean => c.total / f64::from(c.visits.max(1)),
+                };
+                value - self.depth_weight * f64::from(c.depth)
                     + self.cp * (parent_visits.ln() / f64::from(c.visits.max(1))).sqrt()
             };
             n = kids
@@ -238,6 +258,7 @@ impl Tree {
             let node = &mut self.nodes[i];
             node.visits += 1;
             node.best = node.best.max(reward);
+            node.total += reward;
             cur = node.parent;
         }
     }
@@ -257,5 +278,113 @@ impl Tree {
             self.nodes[p].exhausted = true;
             cur = self.nodes[p].parent;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::prog::Lit;
+    use super::*;
+    use rand::SeedableRng;
+
+    fn lits() -> Vec<Lit> {
+        super::super::prog::literals(2)
+    }
+
+    #[test]
+    fn the_sketch_grammar_of_the_artifact() {
+        let root = vec![Sk::S];
+        // The root: only `while (ℓ) { S }; S`, one per literal (`S → C` needs a loop on top).
+        let kids = children(&root, &lits(), 3);
+        assert_eq!(kids.len(), 4);
+        assert!(kids.iter().all(|k| loops(k) == 1));
+        // Below it, the leftmost `S` (the loop body) may also become `C`.
+        let grand = children(&kids[0], &lits(), 3);
+        assert_eq!(grand.len(), 5);
+        assert_eq!(grand.iter().filter(|k| loops(k) == 1).count(), 1);
+        // No loops beyond the limit.
+        assert!(children(&kids[0], &lits(), 1).iter().all(|k| loops(k) == 1));
+    }
+
+    #[test]
+    fn unvisited_children_first_then_the_best_score() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut t = Tree::new(lits(), 3);
+        let mut first = Vec::new();
+        for _ in 0..4 {
+            let n = t.select(&mut rng).expect("a node");
+            assert_eq!(t.nodes[n].parent, Some(0), "the root's children, unvisited");
+            assert!(!first.contains(&n), "each unvisited child once");
+            first.push(n);
+            // One child shines, the others do not.
+            let reward = if first.len() == 3 { 0.9 } else { 0.1 };
+            t.backpropagate(n, reward);
+        }
+        assert_eq!(t.nodes[0].visits, 4);
+        assert_eq!(t.nodes[0].best, 0.9);
+        // All visited: the best child wins (its score 0.9 − 0.2 + Cp·sqrt(ln 4 / 1)), and the
+        // walk goes on to its unvisited children.
+        let n = t.select(&mut rng).expect("a node");
+        assert_eq!(t.nodes[n].parent, Some(first[2]));
+    }
+
+    #[test]
+    fn exploration_and_the_mean_value_change_the_choice() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let setup = |value: UctValue, cp: f64, rng: &mut rand_chacha::ChaCha8Rng| {
+            let mut t = Tree::new(lits(), 3);
+            t.value = value;
+            t.cp = cp;
+            let kids: Vec<usize> = (0..4)
+                .map(|_| {
+                    let n = t.select(rng).expect("a node");
+                    t.backpropagate(n, 0.0);
+                    n
+                })
+                .collect();
+            // Child 0: one lucky rollout of 1.0 among many poor ones; child 1: steady 0.6.
+            for _ in 0..9 {
+                t.backpropagate(kids[0], 0.0);
+                t.backpropagate(kids[1], 0.6);
+            }
+            t.backpropagate(kids[0], 1.0);
+            (t, kids)
+        };
+        // The artifact's value, the best reward below: child 0.
+        let (mut t, kids) = setup(UctValue::Best, 0.0, &mut rng);
+        let n = t.select(&mut rng).expect("a node");
+        assert_eq!(t.nodes[n].parent, Some(kids[0]));
+        // The paper's mean: child 1 (0.54 against 0.1).
+        let (mut t, kids) = setup(UctValue::Mean, 0.0, &mut rng);
+        let n = t.select(&mut rng).expect("a node");
+        assert_eq!(t.nodes[n].parent, Some(kids[1]));
+        // A large Cp favours the least visited children (2 and 3, one visit each).
+        let (mut t, kids) = setup(UctValue::Mean, 10.0, &mut rng);
+        let n = t.select(&mut rng).expect("a node");
+        let p = t.nodes[n].parent.expect("a parent");
+        assert!(p == kids[2] || p == kids[3], "{p}");
+    }
+
+    #[test]
+    fn exhausted_subtrees_are_never_selected_again() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut t = Tree::new(lits(), 1);
+        let mut terminals = std::collections::HashSet::new();
+        let mut selections = 0;
+        // With one loop at most, the tree is finite: `while (ℓ) { C }; C` for each of 4 literals.
+        while let Some(n) = t.select(&mut rng) {
+            selections += 1;
+            assert!(selections < 100, "the search terminates");
+            t.backpropagate(n, 0.0);
+            if !has_s(&t.nodes[n].sketch) {
+                assert!(
+                    terminals.insert(t.nodes[n].sketch.clone()),
+                    "selected again"
+                );
+                t.mark_exhausted(n);
+            }
+        }
+        assert_eq!(terminals.len(), 4);
+        assert!(t.nodes[0].exhausted);
     }
 }

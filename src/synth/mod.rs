@@ -2,19 +2,25 @@
 //! rollouts are completed by the reward-guided completer.
 
 pub mod complete;
+pub mod curve;
 pub mod exec;
 pub mod mcts;
 pub mod prog;
+pub mod rules;
+#[cfg(test)]
+mod tests;
 
 use crate::domain::{Domain, DomainInfo, Id};
 use crate::ir::{Args, Declarations};
-use complete::{Completion, Counters, Env, Params};
+use complete::{Budget, Completion, Counters, Env, Params};
 use exec::Table;
-use mcts::{Sk, Tree};
+use mcts::{Sk, Tree, UctValue};
 use prog::{Action, Lit, Names, Stmt};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use std::collections::HashMap;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// The search strategies of the paper's Table 1.
@@ -60,6 +66,19 @@ pub struct Config {
     pub sketch: Option<Vec<Stmt>>,
     /// Goals below the task's to reach first, in order (doorKey: 0.5, the key).
     pub sub_goals: Vec<f64>,
+    /// The exploration constant Cp of the tree search.
+    pub cp: f64,
+    /// What a sketch node's score is made of.
+    pub uct: UctValue,
+    /// Raised by another thread (Ctrl-C) to stop the search; the best program so far is returned.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl Config {
+    /// The held-out seeds.
+    pub fn holdout_range(&self) -> std::ops::Range<u64> {
+        self.holdout_start..self.holdout_start + self.holdout
+    }
 }
 
 impl Default for Config {
@@ -74,9 +93,12 @@ impl Default for Config {
             timeout: None,
             holdout: 1000,
             holdout_start: 100_000,
-            rounds: 5,
+            rounds: 20,
             sketch: None,
             sub_goals: Vec::new(),
+            cp: 0.2,
+            uct: UctValue::Best,
+            cancel: None,
         }
     }
 }
@@ -85,6 +107,8 @@ impl Default for Config {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Validation {
     pub seeds: std::ops::Range<u64>,
+    /// How many of `seeds` count: those that never joined the search seeds.
+    pub counted: usize,
     pub mean_reward: f64,
     pub success_rate: f64,
     pub first_failure: Option<u64>,
@@ -108,12 +132,18 @@ pub struct Synthesis {
     pub elapsed: Duration,
     /// True when the time budget ran out.
     pub timed_out: bool,
+    /// True when the cancel flag stopped the search.
+    pub cancelled: bool,
 }
 
 /// What the progress callback sees after every rollout.
 #[derive(Clone, Copy, Debug)]
 pub struct Progress {
+    /// The round (1-based): each round searches on one more seed than the last.
+    pub round: usize,
+    /// Rollouts so far, over all rounds.
     pub rollouts: usize,
+    /// The best mean reward on this round's search seeds.
     pub best: f64,
     pub counters: Counters,
     pub elapsed: Duration,
@@ -185,7 +215,7 @@ impl Vocabulary {
 /// `validate(source, seeds)` runs a candidate solution, as ReGuS source, on held-out seeds and returns
 /// its rewards (the caller compiles it with the real checker and interpreter). `progress` is called
 /// after every rollout.
-pub fn synthesize<D: Domain + Clone>(
+pub fn synthesize<D: Domain + Clone + Send + Sync>(
     vocab: &Vocabulary,
     info: &DomainInfo,
     make: &dyn Fn(u64) -> D,
@@ -194,7 +224,10 @@ pub fn synthesize<D: Domain + Clone>(
     progress: &mut dyn FnMut(&Progress),
 ) -> Synthesis {
     let started = Instant::now();
-    let deadline = cfg.timeout.map(|t| started + t);
+    let stop = Budget {
+        deadline: cfg.timeout.map(|t| started + t),
+        cancel: cfg.cancel.as_deref(),
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     let table = Table {
         instances: &vocab.instances,
@@ -215,6 +248,7 @@ pub fn synthesize<D: Domain + Clone>(
         counters,
         elapsed: Duration::ZERO,
         timed_out: false,
+        cancelled: false,
     };
     let names = vocab.names();
     for round in 0..cfg.rounds.max(1) {
@@ -234,69 +268,111 @@ pub fn synthesize<D: Domain + Clone>(
             goals: &goals,
             inverse: &vocab.inverse,
         };
+        let before = result.rollouts;
+        let mut report = |p: &Progress| {
+            progress(&Progress {
+                round: round + 1,
+                rollouts: before + p.rollouts,
+                ..*p
+            })
+        };
         let (found, best, best_program, rollouts) = search(
             &env,
             vocab,
             cfg,
             &mut rng,
             &mut counters,
-            deadline,
+            &stop,
             started,
-            progress,
+            &mut report,
         );
         result.rollouts += rollouts;
-        result.search_seeds = search_seeds.clone();
         result.counters = counters;
-        result.search_reward = best;
-        if let Some(p) = found.as_ref().or(best_program.as_ref()) {
-            let mut p = p.clone();
-            prog::strip_holes(&mut p);
-            result.best_source = Some(render(&names, &p, info, false));
-        }
         let Some(mut program) = found else {
-            result.timed_out = deadline.is_some_and(|d| Instant::now() >= d);
+            if result.source.is_none() {
+                // Nothing solved the search seeds yet: keep the best partial program for the record.
+                result.search_seeds = search_seeds.clone();
+                result.search_reward = best;
+                if let Some(mut p) = best_program {
+                    prog::strip_holes(&mut p);
+                    result.best_source = Some(render(&names, &p, info, false));
+                }
+            }
             break;
         };
         prog::strip_holes(&mut program);
         let source = render(&names, &program, info, true);
-        let seeds = cfg.holdout_start..cfg.holdout_start + cfg.holdout;
-        let rewards = validate(&source, seeds.clone());
-        let n = rewards.len().max(1) as f64;
-        let failures: Vec<u64> = seeds
-            .clone()
-            .zip(&rewards)
-            .filter(|(_, r)| **r < goal - 1e-9)
-            .map(|(s, _)| s)
-            .collect();
-        let validation = Validation {
-            seeds,
-            mean_reward: rewards.iter().sum::<f64>() / n,
-            success_rate: 1.0 - failures.len() as f64 / n,
-            first_failure: failures.first().copied(),
-        };
-        result.source = Some(source);
-        result.validation = Some(validation.clone());
+        let validation = validation(
+            validate(&source, cfg.holdout_range()),
+            cfg,
+            &search_seeds,
+            goal,
+        );
+        // Keep the program that generalizes best (the earliest on ties): a later round may solve
+        // its seeds with a program that does worse on the held-out ones.
+        let better = result
+            .validation
+            .as_ref()
+            .is_none_or(|v| validation.success_rate > v.success_rate);
+        if better {
+            result.source = Some(source.clone());
+            result.best_source = Some(source);
+            result.search_seeds = search_seeds.clone();
+            result.search_reward = 1.0;
+            result.validation = Some(validation.clone());
+        }
         match validation.first_failure {
-            Some(seed) if round + 1 < cfg.rounds && deadline.is_none_or(|d| Instant::now() < d) => {
+            Some(seed) if round + 1 < cfg.rounds && !stop.now() => {
                 // Search again with the failing state among the search seeds.
                 search_seeds.push(seed);
             }
             _ => break,
         }
     }
+    result.cancelled = stop.cancelled();
+    result.timed_out = !result.cancelled && stop.now();
     result.elapsed = started.elapsed();
     result
 }
 
+/// Held-out figures of a program that reached the goal on `search_seeds`: its rewards on
+/// `cfg.holdout_range()`, leaving out the seeds that joined the search in earlier rounds.
+fn validation(rewards: Vec<f64>, cfg: &Config, search_seeds: &[u64], goal: f64) -> Validation {
+    let seeds = cfg.holdout_range();
+    let mut total = 0.0;
+    let mut counted = 0usize;
+    let mut failures = 0usize;
+    let mut first_failure = None;
+    for (seed, r) in seeds.clone().zip(&rewards) {
+        if search_seeds.contains(&seed) {
+            continue;
+        }
+        counted += 1;
+        total += r;
+        if *r < goal - 1e-9 {
+            failures += 1;
+            first_failure.get_or_insert(seed);
+        }
+    }
+    let n = counted.max(1) as f64;
+    Validation {
+        seeds,
+        counted,
+        mean_reward: total / n,
+        success_rate: 1.0 - failures as f64 / n,
+        first_failure,
+    }
+}
+
 /// One round of tree search: (solution, best reward, best program, rollouts).
 #[allow(clippy::too_many_arguments)]
-fn search<D: Domain + Clone>(
+fn search<D: Domain + Clone + Send + Sync>(
     env: &Env<'_, D>,
     vocab: &Vocabulary,
     cfg: &Config,
     rng: &mut ChaCha8Rng,
     counters: &mut Counters,
-    deadline: Option<Instant>,
+    stop: &Budget,
     started: Instant,
     progress: &mut dyn FnMut(&Progress),
 ) -> (Option<Vec<Stmt>>, f64, Option<Vec<Stmt>>, usize) {
@@ -317,8 +393,9 @@ fn search<D: Domain + Clone>(
         _ => None,
     };
     if let Some((sketch, params)) = single {
-        let c = complete::complete(sketch, env, params, rng, counters, deadline);
+        let c = complete::complete(sketch, env, params, rng, counters, stop);
         progress(&Progress {
+            round: 1,
             rollouts: 1,
             best: if c.solution.is_some() { 1.0 } else { c.best },
             counters: *counters,
@@ -339,6 +416,8 @@ fn search<D: Domain + Clone>(
     let mut by_size: std::collections::VecDeque<Vec<Sk>> =
         std::collections::VecDeque::from([vec![Sk::S]]);
     let mut tree = Tree::new(vocab.literals(), cfg.max_loops);
+    tree.cp = cfg.cp;
+    tree.value = cfg.uct;
     let mut cache: HashMap<Vec<Sk>, f64> = HashMap::new();
     let mut rollouts = 0;
     let mut best = 0.0f64;
@@ -346,7 +425,7 @@ fn search<D: Domain + Clone>(
     let mut guard = 0;
     while rollouts < cfg.rollouts && guard < cfg.rollouts * 20 + 100 {
         guard += 1;
-        if deadline.is_some_and(|d| Instant::now() >= d) {
+        if stop.now() {
             break;
         }
         let (n, sketch) = if cfg.strategy == Strategy::EnumSProg {
@@ -367,13 +446,14 @@ fn search<D: Domain + Clone>(
                     solution,
                     best: b,
                     best_program: bp,
-                } = complete::complete(program.clone(), env, params, rng, counters, deadline);
+                } = complete::complete(program.clone(), env, params, rng, counters, stop);
                 if b > best || best_program.is_none() {
                     best = best.max(b);
                     best_program = bp.or(best_program);
                 }
                 if let Some(s) = solution {
                     progress(&Progress {
+                        round: 1,
                         rollouts,
                         best: 1.0,
                         counters: *counters,
@@ -383,6 +463,7 @@ fn search<D: Domain + Clone>(
                 }
                 cache.insert(key, b);
                 progress(&Progress {
+                    round: 1,
                     rollouts,
                     best,
                     counters: *counters,

@@ -434,6 +434,7 @@ fn synth_writes_a_program_that_runs() {
     let d = scratch("synth");
     let out = d.join("topOff.regus").display().to_string();
     let curve = d.join("curve.csv").display().to_string();
+    let plot = d.join("curve.svg").display().to_string();
     let o = regusc(&[
         "synth",
         "--env",
@@ -446,6 +447,8 @@ fn synth_writes_a_program_that_runs() {
         &out,
         "--curve",
         &curve,
+        "--plot",
+        &plot,
         "--format",
         "json",
     ]);
@@ -454,9 +457,12 @@ fn synth_writes_a_program_that_runs() {
     assert_eq!(v["found"], true);
     let rows = std::fs::read_to_string(&curve).expect("curve written");
     assert!(
-        rows.starts_with("rollout,environment_steps,programs,best_reward,seconds\n"),
+        rows.starts_with("round,rollout,environment_steps,programs,best_reward,seconds\n"),
         "{rows}"
     );
+    let svg = std::fs::read_to_string(&plot).expect("plot written");
+    assert!(svg.starts_with("<svg") && svg.contains("<path "), "{svg}");
+    assert!(svg.contains("--task topOff --seed 0"), "{svg}");
     assert_eq!(
         rows.lines().count(),
         1 + v["rollouts"].as_u64().expect("rollouts") as usize
@@ -494,8 +500,83 @@ fn synth_writes_a_program_that_runs() {
     let o = regusc(&["synth", "--task", "maze", "--sketch", &sketch]);
     assert_eq!(code(&o), 1);
     assert!(stderr(&o).contains("error[E0510]"), "{}", stderr(&o));
-    assert_eq!(
-        code(&regusc(&["synth", "--task", "maze", "--timeout", "-1"])),
-        2
+    for bad in [
+        &["--timeout", "-1"][..],
+        &["--cp", "nan"],
+        &["--threads", "0"],
+        &["--uct", "median"],
+    ] {
+        let mut args = vec!["synth", "--task", "maze"];
+        args.extend_from_slice(bad);
+        assert_eq!(code(&regusc(&args)), 2, "{bad:?}");
+    }
+}
+
+#[test]
+fn synth_writes_the_curve_as_json_and_does_not_depend_on_threads() {
+    let d = scratch("synth-json");
+    let mut programs = Vec::new();
+    for threads in ["1", "2"] {
+        let curve = d.join(format!("curve{threads}.json")).display().to_string();
+        let o = regusc(&[
+            "synth",
+            "--task",
+            "fourCorners",
+            "--holdout",
+            "50",
+            "--threads",
+            threads,
+            "--uct",
+            "mean",
+            "--cp",
+            "0.5",
+            "--curve",
+            &curve,
+        ]);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        let rows: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&curve).expect("curve")).expect("json");
+        let rows = rows.as_array().expect("an array");
+        assert!(!rows.is_empty());
+        assert_eq!(rows.last().expect("a row")["best_reward"], 1.0);
+        assert_eq!(rows[0]["round"], 1);
+        // The header's wall time differs between runs; the rest must not.
+        let text: String = stdout(&o)
+            .lines()
+            .filter(|l| !l.contains(" s."))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        programs.push(text);
+    }
+    assert_eq!(programs[0], programs[1]);
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_writes_the_best_program_so_far_marked_partial() {
+    let d = scratch("synth-int");
+    let out = d.join("doorKey.regus").display().to_string();
+    // doorKey takes far longer than the test waits: the interrupt lands mid-search.
+    let child = Command::new(env!("CARGO_BIN_EXE_regusc"))
+        .args(["synth", "--task", "doorKey", "--out", &out])
+        .current_dir(crate::support::root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary runs");
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    let o = child.wait_with_output().expect("exits");
+    assert_eq!(code(&o), 130, "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).expect("written");
+    assert!(
+        text.contains("// PARTIAL:") && text.contains("before Ctrl-C"),
+        "{text}"
     );
+    // The partial program is still a program.
+    assert_eq!(code(&regusc(&["check", &out])), 0, "{text}");
 }

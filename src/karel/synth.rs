@@ -1,0 +1,73 @@
+//! What `regusc synth` needs to search Karel tasks: the artifact's settings per task, the
+//! environments of the search seeds, and the held-out validation through the real checker and
+//! interpreter. The command line, the benchmark and the tests share these.
+
+use super::{Karel, Task, KAREL};
+use crate::domain::Domain;
+use crate::session::Session;
+use crate::synth::{complete::Params, Config, Vocabulary};
+use rayon::prelude::*;
+
+/// The predicate instances and skill applications of `stdlib/karel.regus`.
+pub fn vocabulary() -> Vocabulary {
+    let mut s = Session::with_env("karel");
+    let id = s.add_source("<synth>", "");
+    let decls = s
+        .compile(id)
+        .program
+        .map(|p| p.declarations)
+        .unwrap_or_default();
+    Vocabulary::new(&decls, &KAREL)
+}
+
+/// The artifact's settings for `task` (spec/synthesis.md): λ 0.2 and 600/3500 pops for seeder and
+/// doorKey, one search seed for the deterministic harvester, doorKey's sub-goal 0.5.
+pub fn config(task: Task) -> Config {
+    let mut params = Params::default();
+    if matches!(task, Task::Seeder | Task::DoorKey) {
+        params.lambda = 0.2;
+        params.pops = 600;
+        params.pops_multi_loop = 3500;
+    }
+    Config {
+        seeds: if task == Task::Harvester { 1 } else { 5 },
+        params,
+        sub_goals: if task == Task::DoorKey {
+            vec![0.5]
+        } else {
+            Vec::new()
+        },
+        ..Config::default()
+    }
+}
+
+/// The initial state of `task` for a seed.
+pub fn environment(task: Task) -> impl Fn(u64) -> Karel + Sync {
+    move |seed| {
+        let mut k = Karel::new(task);
+        k.reset_seed(seed);
+        k
+    }
+}
+
+/// Compile a synthesized program and run it on `seeds` in parallel (results in seed order); a
+/// program that does not compile scores −∞ everywhere.
+pub fn validator(task: Task) -> impl Fn(&str, std::ops::Range<u64>) -> Vec<f64> + Sync {
+    move |source, seeds| {
+        let mut s = Session::with_env("karel");
+        let id = s.add_source("<synthesized>", source);
+        let Some(program) = s.compile(id).program else {
+            return seeds.map(|_| f64::NEG_INFINITY).collect();
+        };
+        seeds
+            .into_par_iter()
+            .map_init(
+                || Karel::new(task),
+                |k, seed| {
+                    k.reset_seed(seed);
+                    crate::eval::run(&program, k, crate::eval::Limits::default()).reward
+                },
+            )
+            .collect()
+    }
+}

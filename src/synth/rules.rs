@@ -1,0 +1,226 @@
+//! The synthesis rules of the paper's Fig. 10 that rewrite a partial program, each under its own
+//! name. The rules that only run a program live in [`super::exec`]: ACTION-HOARE
+//! ([`action_hoare`], called by EXEC before and after every skill call), COMPOUND-HOARE, COMP1/2 and
+//! WHILE-SKETCH1/2 (the structure of `exec::Machine`: a hole or a breakpoint anywhere stops the
+//! whole run, inside a loop's first iteration or a later one). The completer
+//! ([`super::complete`]) decides when each rule below applies:
+//!
+//! - at a **breakpoint** (a skill call meets a state its precondition does not admit):
+//!   [`if_erase`] and [`action_lazybranch`] give the children;
+//! - when a **branch** opened by ACTION-LAZYBRANCH has received a skill: [`if_merge`] closes it at
+//!   a merge point, or reports IF-MERGE-FAIL (`None`): the branch cannot end there, so the only
+//!   children are longer branches.
+
+use super::prog::{self, Abs, HoleKind, Lit, Path, Stmt};
+
+/// ACTION-HOARE: widen a skill call's precondition with the state before it (`before`) and its
+/// postcondition with the state after it (`after`), both a bit per predicate instance. A call
+/// that never ran has `⊥` for both.
+pub fn action_hoare(pre: &mut Abs, post: &mut Abs, before: u64, after: u64, n: usize) {
+    *pre = pre.join(Abs::of_state(before, n));
+    *post = post.join(Abs::of_state(after, n));
+}
+
+/// The literals ACTION-LAZYBRANCH may guard a new branch with: those that hold in `state` but are
+/// contradicted by the call's precondition `pre` (so the branch is taken in the new state and not
+/// in the states seen so far).
+pub fn branch_literals(pre: Abs, state: u64, n: usize) -> Vec<Lit> {
+    (0..n as u16)
+        .filter(|&inst| {
+            let bit = 1u64 << inst;
+            pre.known & bit != 0 && (pre.value ^ state) & bit != 0
+        })
+        .map(|inst| Lit {
+            inst,
+            negated: state & (1u64 << inst) == 0,
+        })
+        .collect()
+}
+
+/// ACTION-LAZYBRANCH: before the call at `path`, `if (ℓ) { a; ?? }` for every literal ℓ of
+/// [`branch_literals`] and every action `a` in `actions` other than the call's own (that one is
+/// IF-ERASE). The branch's hole is a [`HoleKind::Branch`]: it ends only through IF-MERGE.
+pub fn action_lazybranch(
+    prog: &[Stmt],
+    path: &Path,
+    state: u64,
+    n: usize,
+    actions: &[u16],
+) -> Vec<Vec<Stmt>> {
+    let mut base = prog.to_vec();
+    let Some(Stmt::Act {
+        action: at, pre, ..
+    }) = prog::stmt_at(&mut base, path).cloned()
+    else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for lit in branch_literals(pre, state, n) {
+        for &a in actions {
+            if a == at {
+                continue;
+            }
+            let mut child = prog.to_vec();
+            if let Some((block, i)) = prog::block_at(&mut child, path) {
+                block.insert(
+                    i,
+                    Stmt::If {
+                        cond: lit,
+                        then: vec![
+                            Stmt::Act {
+                                action: a,
+                                pre: Abs::BOTTOM,
+                                post: Abs::BOTTOM,
+                            },
+                            Stmt::Hole(HoleKind::Branch),
+                        ],
+                        otherwise: Vec::new(),
+                    },
+                );
+                out.push(child);
+            }
+        }
+    }
+    out
+}
+
+/// IF-ERASE: a branch before the call at `path` that would start with the same call is no branch
+/// at all; the call's precondition is widened to admit `state` instead.
+pub fn if_erase(prog: &[Stmt], path: &Path, state: u64, n: usize) -> Option<Vec<Stmt>> {
+    let mut erased = prog.to_vec();
+    match prog::stmt_at(&mut erased, path) {
+        Some(Stmt::Act { pre, .. }) => {
+            *pre = pre.join(Abs::of_state(state, n));
+            Some(erased)
+        }
+        _ => None,
+    }
+}
+
+/// IF-MERGE: the branch whose open end is at `hole` ends in a skill call `s`; find the first later
+/// call of the same skill on the main path whose postcondition `s`'s implies. Then the branch
+/// closes there: `if (b) { S1 } else { S2 before the merge point }`, the merged call (its
+/// precondition joined with `s`'s), the rest. `None` is IF-MERGE-FAIL: no merge point, so the
+/// branch may not end here.
+pub fn if_merge(prog: &[Stmt], hole: &Path) -> Option<Vec<Stmt>> {
+    let (_, if_path) = hole.split_last()?;
+    let mut out = prog.to_vec();
+    let (block, if_index) = prog::block_at(&mut out, if_path)?;
+    let (cond, mut then) = match block.get(if_index)? {
+        Stmt::If {
+            cond,
+            then,
+            otherwise,
+        } if otherwise.is_empty() => (*cond, then.clone()),
+        _ => return None,
+    };
+    if !matches!(then.last(), Some(Stmt::Hole(HoleKind::Branch))) {
+        return None;
+    }
+    then.pop();
+    let (last_action, last_pre, last_post) = match then.last()? {
+        Stmt::Act { action, pre, post } => (*action, *pre, *post),
+        _ => return None,
+    };
+    let rest = &block[if_index + 1..];
+    let j = rest.iter().position(|s| match s {
+        Stmt::Act { action, post, .. } => *action == last_action && last_post.implies(*post),
+        _ => false,
+    })?;
+    then.pop();
+    let mut tail: Vec<Stmt> = block.split_off(if_index + 1);
+    let otherwise: Vec<Stmt> = tail.drain(..j).collect();
+    if let Some(Stmt::Act { pre, .. }) = tail.first_mut() {
+        *pre = pre.join(last_pre);
+    }
+    block[if_index] = Stmt::If {
+        cond,
+        then,
+        otherwise,
+    };
+    block.extend(tail);
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::prog::Lit;
+
+    fn act(action: u16, post: Abs) -> Stmt {
+        Stmt::Act {
+            action,
+            pre: Abs::of_state(0b01, 2),
+            post,
+        }
+    }
+
+    const COND: Lit = Lit {
+        inst: 0,
+        negated: true,
+    };
+
+    #[test]
+    fn if_merge_joins_at_the_first_matching_call() {
+        // if (not p0) { put; turnLeft; move {p1}; ?? }  turnRight; move {true}; put
+        let specific = Abs::of_state(0b10, 2);
+        let general = Abs {
+            bottom: false,
+            known: 0,
+            value: 0,
+        };
+        let prog = vec![
+            Stmt::If {
+                cond: COND,
+                then: vec![
+                    act(4, specific),
+                    act(1, specific),
+                    act(0, specific),
+                    Stmt::Hole(HoleKind::Branch),
+                ],
+                otherwise: vec![],
+            },
+            act(2, general),
+            act(0, general),
+            act(4, general),
+        ];
+        let merged = if_merge(&prog, &vec![(0, 0), (3, 0)]).expect("a merge point");
+        assert_eq!(
+            merged,
+            vec![
+                Stmt::If {
+                    cond: COND,
+                    then: vec![act(4, specific), act(1, specific)],
+                    otherwise: vec![act(2, general)],
+                },
+                act(0, general),
+                act(4, general),
+            ]
+        );
+    }
+
+    #[test]
+    fn no_merge_without_an_implied_postcondition() {
+        let a = Abs::of_state(0b10, 2);
+        let b = Abs::of_state(0b01, 2);
+        let prog = vec![
+            Stmt::If {
+                cond: COND,
+                then: vec![act(0, a), Stmt::Hole(HoleKind::Branch)],
+                otherwise: vec![],
+            },
+            act(0, b),
+        ];
+        assert_eq!(if_merge(&prog, &vec![(0, 0), (1, 0)]), None);
+        // Nor when the later call is of another skill.
+        let prog = vec![
+            Stmt::If {
+                cond: COND,
+                then: vec![act(0, a), Stmt::Hole(HoleKind::Branch)],
+                otherwise: vec![],
+            },
+            act(1, a),
+        ];
+        assert_eq!(if_merge(&prog, &vec![(0, 0), (1, 0)]), None);
+    }
+}

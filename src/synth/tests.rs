@@ -1,0 +1,270 @@
+//! The synthesis rules on the paper's own small cases (Figs. 11–15, FourCorners): a room, the
+//! hero in the bottom-left corner facing east, and the partial programs of the figures.
+
+use super::exec::{self, Mode, Stop, Table};
+use super::prog::{Abs, HoleKind, Lit, Stmt};
+use super::rules;
+use super::Vocabulary;
+use crate::domain::Domain;
+use crate::karel::{Karel, Task, World, KAREL};
+use crate::session::Session;
+
+fn vocab() -> Vocabulary {
+    let mut s = Session::with_env("karel");
+    let id = s.add_source("empty.regus", "");
+    let decls = s.compile(id).program.expect("compiles").declarations;
+    Vocabulary::new(&decls, &KAREL)
+}
+
+/// A 4 × 5 interior room; the hero in its bottom-left corner, facing east.
+fn room() -> Karel {
+    let mut w = World::new(6, 7);
+    w.set_hero(4, 1, crate::karel::Dir::East);
+    let mut k = Karel::new(Task::FourCorners);
+    k.reset_state(&w);
+    k
+}
+
+fn inst(v: &Vocabulary, name: &str) -> u16 {
+    v.instance_names
+        .iter()
+        .position(|n| n == name)
+        .unwrap_or_else(|| panic!("no instance {name}: {:?}", v.instance_names)) as u16
+}
+
+fn action(v: &Vocabulary, text: &str) -> u16 {
+    v.actions
+        .iter()
+        .position(|a| a.text == text)
+        .unwrap_or_else(|| panic!("no action {text}")) as u16
+}
+
+fn act(a: u16) -> Stmt {
+    Stmt::Act {
+        action: a,
+        pre: Abs::BOTTOM,
+        post: Abs::BOTTOM,
+    }
+}
+
+/// The program's text, one statement per line, without indentation.
+fn source(v: &Vocabulary, p: &[Stmt], annotate: bool) -> String {
+    v.names()
+        .source(p, annotate)
+        .lines()
+        .map(|l| format!("{}\n", l.trim()))
+        .collect()
+}
+
+/// Fig. 11: `while (not present(marker)) { move(); }; ??`.
+fn fig11(v: &Vocabulary) -> Vec<Stmt> {
+    vec![
+        Stmt::While {
+            cond: Lit {
+                inst: inst(v, "present(marker)"),
+                negated: true,
+            },
+            body: vec![act(action(v, "move()"))],
+        },
+        Stmt::Hole(HoleKind::Block),
+    ]
+}
+
+fn run(v: &Vocabulary, p: &mut [Stmt]) -> exec::Run {
+    let table = Table {
+        instances: &v.instances,
+        actions: &v.actions,
+    };
+    exec::run(p, &mut room(), &table, Mode::Infer)
+}
+
+fn move_conditions(p: &[Stmt]) -> (Abs, Abs) {
+    match p {
+        [Stmt::While { body, .. }, ..] => match body.last() {
+            Some(Stmt::Act { pre, post, .. }) => (*pre, *post),
+            other => panic!("not a call: {other:?}"),
+        },
+        other => panic!("not Fig. 11: {other:?}"),
+    }
+}
+
+#[test]
+fn action_hoare_infers_and_widens_figs_11_and_12() {
+    let v = vocab();
+    let mut p = fig11(&v);
+    let r = run(&v, &mut p);
+    let (pre, post) = move_conditions(&p);
+    // Fig. 11: before every move so far, front and left clear, a wall on the right, no marker.
+    assert_eq!(
+        v.names().abs(pre),
+        "frontIsClear() and leftIsClear() and not rightIsClear() and not present(marker)"
+    );
+    // Fig. 12: after the move that reaches the east wall, `frontIsClear` no longer holds.
+    assert_eq!(
+        v.names().abs(post),
+        "leftIsClear() and not rightIsClear() and not present(marker)"
+    );
+    // Fig. 12 (right): the next move meets a wall in front, which its precondition does not admit.
+    let Stop::Breakpoint { path, state } = r.stop else {
+        panic!("no breakpoint: {:?}", r.stop)
+    };
+    assert_eq!(path, vec![(0, 0), (0, 0)]);
+    assert!(!pre.admits(state));
+    assert_eq!(r.skills, 4, "four moves along the bottom row");
+}
+
+#[test]
+fn action_lazybranch_inserts_an_if_before_the_call_fig_13() {
+    let v = vocab();
+    let mut p = fig11(&v);
+    let Stop::Breakpoint { path, state } = run(&v, &mut p).stop else {
+        panic!("no breakpoint")
+    };
+    let (pre, _) = move_conditions(&p);
+    let n = v.instances.len();
+    // The only literal that holds now and contradicts the precondition: `not frontIsClear()`.
+    let lits = rules::branch_literals(pre, state, n);
+    assert_eq!(
+        lits,
+        vec![Lit {
+            inst: inst(&v, "frontIsClear()"),
+            negated: true
+        }]
+    );
+    let all: Vec<u16> = (0..v.actions.len() as u16).collect();
+    let children = rules::action_lazybranch(&p, &path, state, n, &all);
+    // One child per skill other than `move` itself (that one is IF-ERASE).
+    assert_eq!(children.len(), v.actions.len() - 1);
+    let put = children
+        .iter()
+        .map(|c| source(&v, c, false))
+        .find(|s| s.contains("put(marker)"))
+        .expect("a branch that puts");
+    assert_eq!(
+        put,
+        "while (not present(marker)) {\nif (not frontIsClear()) {\nput(marker);\n??\n}\nmove();\n}\n??\n"
+    );
+}
+
+#[test]
+fn if_erase_widens_the_precondition_instead_of_branching() {
+    let v = vocab();
+    let mut p = fig11(&v);
+    let Stop::Breakpoint { path, state } = run(&v, &mut p).stop else {
+        panic!("no breakpoint")
+    };
+    let mut erased = rules::if_erase(&p, &path, state, v.instances.len()).expect("a call");
+    let (pre, _) = move_conditions(&erased);
+    assert!(pre.admits(state));
+    assert_eq!(
+        v.names().abs(pre),
+        "leftIsClear() and not rightIsClear() and not present(marker)"
+    );
+    assert_eq!(
+        source(&v, &erased, false),
+        source(&v, &p, false),
+        "no new statement"
+    );
+    // The same run now goes on into the wall, where a move does nothing, until fuel runs out.
+    let r = run(&v, &mut erased);
+    assert_eq!(r.stop, Stop::Done(crate::domain::Termination::Fuel));
+}
+
+/// Fig. 14: the branch of Fig. 13 filled with `put(marker); turnLeft(); move();`, run until its
+/// open end.
+fn fig14(v: &Vocabulary) -> (Vec<Stmt>, Vec<(u16, u8)>) {
+    let mut p = fig11(v);
+    let Stop::Breakpoint { path, state } = run(v, &mut p).stop else {
+        panic!("no breakpoint")
+    };
+    let put = action(v, "put(marker)");
+    let mut p = rules::action_lazybranch(&p, &path, state, v.instances.len(), &[put]).remove(0);
+    if let Stmt::While { body, .. } = &mut p[0] {
+        if let Stmt::If { then, .. } = &mut body[0] {
+            then.insert(1, act(action(v, "turnLeft()")));
+            then.insert(2, act(action(v, "move()")));
+        }
+    }
+    let r = run(v, &mut p);
+    let Stop::Hole {
+        path,
+        kind: HoleKind::Branch,
+        ..
+    } = r.stop
+    else {
+        panic!("the branch's end is not reached: {:?}", r.stop)
+    };
+    (p, path)
+}
+
+#[test]
+fn if_merge_turns_fig_14_into_fig_15() {
+    let v = vocab();
+    let (p, hole) = fig14(&v);
+    let merged = rules::if_merge(&p, &hole).expect("`move` is a merge point");
+    assert_eq!(
+        source(&v, &merged, false),
+        "while (not present(marker)) {\nif (not frontIsClear()) {\nput(marker);\nturnLeft();\n}\nmove();\n}\n??\n"
+    );
+    // The merged move's precondition is joined with the branch's (there the hero stands on the
+    // marker it put), so `not present(marker)` goes.
+    let (pre, _) = move_conditions(&merged);
+    assert_eq!(
+        v.names().abs(pre),
+        "frontIsClear() and leftIsClear() and not rightIsClear()"
+    );
+    // Fig. 15 puts a marker in every corner of the room.
+    let mut done = merged;
+    done.pop();
+    let r = run(&v, &mut done);
+    assert!((r.reward - 1.0).abs() < 1e-9, "{r:?}");
+}
+
+#[test]
+fn if_merge_fail_leaves_the_branch_open() {
+    let v = vocab();
+    let (mut p, hole) = fig14(&v);
+    // Take the branch's last move away: it now ends in `turnLeft()`, which the main path never
+    // calls, so there is no merge point and the branch may not end here.
+    if let Stmt::While { body, .. } = &mut p[0] {
+        if let Stmt::If { then, .. } = &mut body[0] {
+            then.remove(2);
+        }
+    }
+    let mut hole = hole;
+    if let Some(last) = hole.last_mut() {
+        last.0 -= 1;
+    }
+    assert_eq!(rules::if_merge(&p, &hole), None);
+    // Nor does a branch merge at a call of the same skill whose postcondition it does not imply.
+    let (mut p, hole) = fig14(&v);
+    if let Stmt::While { body, .. } = &mut p[0] {
+        if let Some(Stmt::Act { post, .. }) = body.last_mut() {
+            // The main move's postcondition, narrowed to `not leftIsClear()`.
+            *post = Abs {
+                bottom: false,
+                known: 1 << inst(&v, "leftIsClear()"),
+                value: 0,
+            };
+        }
+    }
+    assert_eq!(rules::if_merge(&p, &hole), None);
+}
+
+#[test]
+fn pre_and_postconditions_join_to_the_literals_both_agree_on() {
+    let n = 4;
+    let a = Abs::of_state(0b1011, n);
+    let b = Abs::of_state(0b0011, n);
+    let j = a.join(b);
+    assert_eq!((j.known, j.value), (0b0111, 0b0011));
+    assert!(j.admits(0b1011) && j.admits(0b0011) && !j.admits(0b0001));
+    assert!(a.implies(j) && b.implies(j) && !j.implies(a));
+    assert_eq!(Abs::BOTTOM.join(a), a, "⊥ is the unit");
+    assert!(!Abs::BOTTOM.admits(0), "⊥ admits no state");
+    let mut pre = Abs::BOTTOM;
+    let mut post = Abs::BOTTOM;
+    rules::action_hoare(&mut pre, &mut post, 0b1011, 0b0001, n);
+    rules::action_hoare(&mut pre, &mut post, 0b0011, 0b0001, n);
+    assert_eq!((pre, post), (j, Abs::of_state(0b0001, n)));
+}
