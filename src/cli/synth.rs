@@ -58,7 +58,11 @@ pub struct SynthArgs {
     /// (the paper's UCT).
     #[arg(long, value_enum, default_value_t = UctArg::Best)]
     pub uct: UctArg,
-    /// Worker threads for held-out validation (default: one per core). The program found does
+    /// Run every candidate from the start, as the artifact does, instead of going on from where
+    /// its parent's runs paused (the same programs, more environment steps; for measurements).
+    #[arg(long)]
+    pub no_resume: bool,
+    /// Worker threads for candidate evaluation and held-out validation (default: one per core). The program found does
     /// not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -181,6 +185,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
     if let Some(l) = a.lambda {
         params.lambda = l;
     }
+    params.resume = !a.no_resume;
     let cfg = Config {
         strategy: a.strategy.into(),
         seed: a.seed,

@@ -13,6 +13,7 @@ use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::sync::atomic::{AtomicBool, Ordering as AtomicOrdering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// When a search must stop early: a wall-clock deadline, or a flag another thread raises (Ctrl-C).
@@ -48,6 +49,9 @@ pub struct Params {
     pub lazy_branches: bool,
     /// Which control structures a hole may also become, for the enumerative ablations.
     pub structures: Structures,
+    /// Children go on from where their parent's runs paused instead of running from the start
+    /// (the same search, fewer environment steps).
+    pub resume: bool,
     /// Rank candidates by reward and cost; without it, by size alone (plain enumeration).
     pub reward_guided: bool,
     /// At most this many loops and branches a hole may introduce (with `structures`).
@@ -73,6 +77,7 @@ impl Default for Params {
             pops: 500,
             pops_multi_loop: 500,
             lazy_branches: true,
+            resume: true,
             structures: Structures::None,
             reward_guided: true,
             max_structures: 3,
@@ -116,26 +121,65 @@ pub struct Completion {
     pub best_program: Option<Vec<Stmt>>,
 }
 
-struct Cand {
+/// How a candidate's runs ended, one per search seed: where its children's runs may go on from.
+struct Runs<D> {
+    /// The path of the candidate's stop on its search seed: where its children differ from it.
+    at: Path,
+    /// Per seed: the run and, for a pause at a hole or breakpoint, the checkpoint there.
+    seeds: Vec<(exec::Run, Option<exec::Checkpoint<D>>)>,
+}
+
+impl<D: Domain + Clone> Runs<D> {
+    /// A child's run on seed `s` (a child differs from the candidate at `self.at` only): resumed
+    /// from the checkpoint when the candidate paused exactly there; the candidate's own run when
+    /// that never reached `at` and ended without depending on the inferred conditions (at another
+    /// hole, or done); `None` when it must run from the start.
+    fn child_run(
+        &self,
+        s: usize,
+        prog: &mut [Stmt],
+        table: &Table<'_>,
+        mode: Mode,
+    ) -> Option<(exec::Run, Option<exec::Checkpoint<D>>, u64)> {
+        let (run, checkpoint) = self.seeds.get(s)?;
+        match (&run.stop, checkpoint) {
+            (_, Some(cp)) if cp.path == self.at => {
+                // Paused exactly where the child differs: go on from there.
+                let before = cp.skills();
+                let (r, c) = exec::resume(prog, cp.clone(), table, mode);
+                let new = r.skills - before;
+                Some((r, c, new))
+            }
+            // The child's statements after `at` may sit at other paths than the candidate's: the
+            // checkpoint's path means nothing there, so the child keeps the run but no checkpoint.
+            (Stop::Hole { .. }, Some(_)) => Some((run.clone(), None, 0)),
+            (Stop::Done(_), _) => Some((run.clone(), None, 0)),
+            _ => None,
+        }
+    }
+}
+
+struct Cand<D> {
     prog: Vec<Stmt>,
     search: usize,
     stop: Stop,
     priority: f64,
     order: u64,
+    runs: Option<Arc<Runs<D>>>,
 }
 
-impl PartialEq for Cand {
+impl<D> PartialEq for Cand<D> {
     fn eq(&self, other: &Self) -> bool {
         self.cmp(other) == Ordering::Equal
     }
 }
-impl Eq for Cand {}
-impl PartialOrd for Cand {
+impl<D> Eq for Cand<D> {}
+impl<D> PartialOrd for Cand<D> {
     fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
         Some(self.cmp(other))
     }
 }
-impl Ord for Cand {
+impl<D> Ord for Cand<D> {
     /// A max-heap pops the lowest priority first, ties by insertion order.
     fn cmp(&self, other: &Self) -> Ordering {
         other
@@ -145,13 +189,14 @@ impl Ord for Cand {
     }
 }
 
-enum Verdict {
+enum Verdict<D> {
     Fail,
     Queue {
         prog: Vec<Stmt>,
         search: usize,
         stop: Stop,
         mean: f64,
+        runs: Option<Runs<D>>,
     },
     Success {
         prog: Vec<Stmt>,
@@ -166,7 +211,7 @@ struct Search<'e, 'a, D> {
     goal: f64,
     params: Params,
     counters: &'e mut Counters,
-    queue: BinaryHeap<Cand>,
+    queue: BinaryHeap<Cand<D>>,
     order: u64,
     best: f64,
     best_program: Option<Vec<Stmt>>,
@@ -235,12 +280,13 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
             let Some(c) = s.queue.pop() else {
                 break 'stages;
             };
-            let children = s.expand(c, rng);
+            let children = s.expand(&c, rng);
             // The children run in parallel; they are considered in order, so the search does not
             // depend on the number of threads.
-            let evaluated: Vec<(Verdict, Counters)> = children
+            let parent = c.runs.as_deref();
+            let evaluated: Vec<(Verdict<D>, Counters)> = children
                 .into_par_iter()
-                .map(|(prog, search)| s.evaluate(prog, search))
+                .map(|(prog, search)| s.evaluate(prog, search, parent))
                 .collect();
             for e in evaluated {
                 if let Some(found) = s.consider_evaluated(e) {
@@ -301,13 +347,13 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     /// received a skill is merged into the main path when it can be (IF-MERGE); a loop body whose
     /// loop has moved the agent and would go on is closed (the artifact's loop-closing rule).
     fn consider(&mut self, prog: Vec<Stmt>, search: usize) -> Option<Vec<Stmt>> {
-        let evaluated = self.evaluate(prog, search);
+        let evaluated = self.evaluate(prog, search, None);
         self.consider_evaluated(evaluated)
     }
 
     /// [`Search::consider`] for a candidate already evaluated (children are evaluated in parallel,
     /// then considered in order).
-    fn consider_evaluated(&mut self, (verdict, cost): (Verdict, Counters)) -> Option<Vec<Stmt>> {
+    fn consider_evaluated(&mut self, (verdict, cost): (Verdict<D>, Counters)) -> Option<Vec<Stmt>> {
         self.counters.add(cost);
         let mut pending: Vec<(Vec<Stmt>, usize)> = Vec::new();
         let mut next = Some(verdict);
@@ -318,7 +364,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     let Some((prog, search)) = pending.pop() else {
                         break;
                     };
-                    let (v, cost) = self.evaluate(prog, search);
+                    let (v, cost) = self.evaluate(prog, search, None);
                     self.counters.add(cost);
                     v
                 }
@@ -334,6 +380,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     search,
                     stop,
                     mean,
+                    runs,
                 } => {
                     if let Stop::Hole {
                         path,
@@ -377,6 +424,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                             stop,
                             priority,
                             order: self.order,
+                            runs: runs.map(Arc::new),
                         });
                     }
                 }
@@ -392,37 +440,66 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         }
     }
 
-    /// Run a candidate on the search seed (inferring conditions) and on the others (forced), and
-    /// classify it as the artifact does.
-    fn evaluate(&self, prog: Vec<Stmt>, search: usize) -> (Verdict, Counters) {
+    /// Run a candidate on the search seed (inferring conditions) and on the others (on copies),
+    /// and classify it as the artifact does. `parent`: the runs of the candidate it was made from,
+    /// which it differs from at one place only.
+    fn evaluate(
+        &self,
+        prog: Vec<Stmt>,
+        search: usize,
+        parent: Option<&Runs<D>>,
+    ) -> (Verdict<D>, Counters) {
         let mut cost = Counters {
             programs: 1,
             env_steps: 0,
         };
-        let verdict = self.run_candidate(prog, search, &mut cost);
+        let verdict = self.run_candidate(prog, search, parent, &mut cost);
         (verdict, cost)
+    }
+
+    /// One run on seed `s`: resumed from `parent` where that is sound, else from the start.
+    fn run_seed(
+        &self,
+        s: usize,
+        prog: &mut [Stmt],
+        mode: Mode,
+        parent: Option<&Runs<D>>,
+        cost: &mut Counters,
+    ) -> (exec::Run, Option<exec::Checkpoint<D>>) {
+        if let Some((run, cp, new)) =
+            parent.and_then(|p| p.child_run(s, prog, self.env.table, mode))
+        {
+            cost.env_steps += new;
+            return (run, cp);
+        }
+        let (run, cp) = exec::run_capture(prog, self.starts[s].clone(), self.env.table, mode);
+        cost.env_steps += run.skills;
+        (run, cp)
     }
 
     fn run_candidate(
         &self,
         mut prog: Vec<Stmt>,
         mut search: usize,
+        mut parent: Option<&Runs<D>>,
         cost: &mut Counters,
-    ) -> Verdict {
+    ) -> Verdict<D> {
         let n = self.starts.len();
         let goal = self.goal - 1e-9;
+        if !self.params.resume {
+            parent = None;
+        }
         for _ in 0..=n {
-            let Some(start) = self.starts.get(search) else {
+            if search >= n {
                 return Verdict::Fail;
-            };
-            let mut d = start.clone();
+            }
             let mode = if self.params.lazy_branches {
                 Mode::Infer
             } else {
                 Mode::Record
             };
-            let run = exec::run(&mut prog, &mut d, self.env.table, mode);
-            cost.env_steps += run.skills;
+            let mut seeds: Vec<(exec::Run, Option<exec::Checkpoint<D>>)> = Vec::with_capacity(n);
+            let (run, cp) = self.run_seed(search, &mut prog, mode, parent, cost);
             let reached = match &run.stop {
                 Stop::Done(Termination::Failure) => return Verdict::Fail,
                 Stop::Done(_) if run.reward < goal => return Verdict::Fail,
@@ -433,19 +510,18 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             // is discarded (the artifact runs them in separate processes).
             let mut total = run.reward;
             let mut below = None;
-            for (i, start) in self.starts.iter().enumerate() {
+            for i in 0..n {
                 if i == search {
+                    seeds.push((run.clone(), cp.clone()));
                     continue;
                 }
-                let mut d = start.clone();
                 let mut copy = prog.clone();
                 let mode = if self.params.lazy_branches {
                     Mode::Infer
                 } else {
                     Mode::Forced
                 };
-                let r = exec::run(&mut copy, &mut d, self.env.table, mode);
-                cost.env_steps += r.skills;
+                let (r, c) = self.run_seed(i, &mut copy, mode, parent, cost);
                 match r.stop {
                     Stop::Done(Termination::Failure) => return Verdict::Fail,
                     Stop::Done(_) if r.reward < goal => return Verdict::Fail,
@@ -455,27 +531,44 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     below = Some(i);
                 }
                 total += r.reward;
+                seeds.push((r, c));
             }
             let mean = total / n as f64;
             if !reached {
+                let runs = match &run.stop {
+                    Stop::Hole { path, .. } | Stop::Breakpoint { path, .. }
+                        if self.params.resume =>
+                    {
+                        Some(Runs {
+                            at: path.clone(),
+                            seeds,
+                        })
+                    }
+                    _ => None,
+                };
                 return Verdict::Queue {
                     prog,
                     search,
                     stop: run.stop,
                     mean,
+                    runs,
                 };
             }
             match below {
                 None => return Verdict::Success { prog, mean },
-                // The goal on this seed: go on searching on one that is still below it.
-                Some(i) => search = i,
+                // The goal on this seed: go on searching on one that is still below it, from the
+                // start (the program has changed since the parent's runs).
+                Some(i) => {
+                    search = i;
+                    parent = None;
+                }
             }
         }
         Verdict::Fail
     }
 
     /// The children of a popped candidate.
-    fn expand(&mut self, c: Cand, rng: &mut ChaCha8Rng) -> Vec<(Vec<Stmt>, usize)> {
+    fn expand(&mut self, c: &Cand<D>, rng: &mut ChaCha8Rng) -> Vec<(Vec<Stmt>, usize)> {
         match &c.stop {
             Stop::Hole { path, kind, .. } => self
                 .fill(&c.prog, path, *kind, rng)

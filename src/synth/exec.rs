@@ -71,10 +71,14 @@ pub enum Mode {
     Forced,
 }
 
+/// Runs that pause after fewer skills than this keep no checkpoint: copying the state costs more
+/// than running them again.
+const MIN_PREFIX: u64 = 32;
+
 /// Guards against loops that cost no fuel.
 const MAX_ITERATIONS: u64 = 1_000_000;
 
-struct Machine<'t, 'a, D: ?Sized> {
+struct Machine<'t, 'a, D> {
     table: &'t Table<'a>,
     domain: &'t mut D,
     mode: Mode,
@@ -83,6 +87,198 @@ struct Machine<'t, 'a, D: ?Sized> {
     iterations: u64,
     /// Enclosing loops: their condition and the agent's position when the loop was entered.
     loops: Vec<(Lit, u64)>,
+    /// Take a checkpoint where the run pauses (before the enclosing loops unwind).
+    capture: bool,
+    paused: Option<Checkpoint<D>>,
+}
+
+/// A run paused at a hole or a breakpoint: what it takes to go on from the statement at `path`
+/// (that statement not yet run), in a program that differs from the paused one only there.
+#[derive(Clone, Debug)]
+pub struct Checkpoint<D> {
+    pub domain: D,
+    pub path: Path,
+    /// The program's inferred conditions when the run paused (for a run on a copy, they are the
+    /// copy's, and a resumed run must start from them).
+    conditions: Vec<Stmt>,
+    reward: f64,
+    skills: u64,
+    iterations: u64,
+    loops: Vec<(Lit, u64)>,
+}
+
+impl<D> Checkpoint<D> {
+    /// Environment steps (skills) taken before the pause.
+    pub fn skills(&self) -> u64 {
+        self.skills
+    }
+}
+
+/// Run `prog` from `start` (a fresh domain, already reset) as [`run`] does; when the run stops at a
+/// hole or a breakpoint, also return the [`Checkpoint`] there.
+pub fn run_capture<D: Domain + Clone>(
+    prog: &mut [Stmt],
+    mut start: D,
+    table: &Table<'_>,
+    mode: Mode,
+) -> (Run, Option<Checkpoint<D>>) {
+    let reward = start.initial_reward();
+    let mut m = Machine {
+        table,
+        domain: &mut start,
+        mode,
+        reward,
+        skills: 0,
+        iterations: 0,
+        loops: Vec::new(),
+        capture: true,
+        paused: None,
+    };
+    let mut path = Vec::new();
+    let flow = m.block(prog, &mut path);
+    m.finish(flow, prog)
+}
+
+/// Go on from `at` in `prog`, a program that may differ from the paused one at `at.path` only
+/// (a statement inserted there, or the call there with a wider precondition). The result is the
+/// run from the start, as [`run_capture`] would give it, without repeating the steps before.
+pub fn resume<D: Domain + Clone>(
+    prog: &mut [Stmt],
+    at: Checkpoint<D>,
+    table: &Table<'_>,
+    mode: Mode,
+) -> (Run, Option<Checkpoint<D>>) {
+    let Checkpoint {
+        mut domain,
+        path: target,
+        conditions,
+        reward,
+        skills,
+        iterations,
+        loops,
+    } = at;
+    let mut m = Machine {
+        table,
+        domain: &mut domain,
+        mode,
+        reward,
+        skills,
+        iterations,
+        loops,
+        capture: true,
+        paused: None,
+    };
+    join_conditions(prog, &conditions, Some(&target));
+    let mut path = Vec::new();
+    let flow = m.resume_block(prog, &mut path, &target);
+    m.finish(flow, prog)
+}
+
+/// Join the conditions inferred in `from` into `into`, a program that differs from `from` at `at`
+/// only: a statement inserted or removed there, or none (`at: None`: the same shape).
+fn join_conditions(into: &mut [Stmt], from: &[Stmt], at: Option<&[(u16, u8)]>) {
+    let Some(((i, branch), rest)) = at.and_then(|a| a.split_first()) else {
+        into.iter_mut()
+            .zip(from)
+            .for_each(|(a, b)| join_stmt(a, b, None));
+        return;
+    };
+    let i = *i as usize;
+    if !rest.is_empty() {
+        for (k, (a, b)) in into.iter_mut().zip(from).enumerate() {
+            if k == i {
+                join_stmt(a, b, Some((*branch, rest)));
+            } else {
+                join_stmt(a, b, None);
+            }
+        }
+        return;
+    }
+    let (head, tail) = into.split_at_mut(i.min(into.len()));
+    head.iter_mut()
+        .zip(from)
+        .for_each(|(a, b)| join_stmt(a, b, None));
+    let from_tail = from.get(i..).unwrap_or_default();
+    match tail.len() as isize - from_tail.len() as isize {
+        0 => tail
+            .iter_mut()
+            .zip(from_tail)
+            .for_each(|(a, b)| join_stmt(a, b, None)),
+        1 => tail[1..]
+            .iter_mut()
+            .zip(from_tail)
+            .for_each(|(a, b)| join_stmt(a, b, None)),
+        -1 => tail
+            .iter_mut()
+            .zip(&from_tail[1..])
+            .for_each(|(a, b)| join_stmt(a, b, None)),
+        _ => {}
+    }
+}
+
+/// [`join_conditions`] for one statement; `along`: the branch and the rest of the path to the
+/// difference, when it lies inside this statement.
+fn join_stmt(into: &mut Stmt, from: &Stmt, along: Option<(u8, &[(u16, u8)])>) {
+    match (into, from) {
+        (
+            Stmt::Act { action, pre, post },
+            Stmt::Act {
+                action: a2,
+                pre: p2,
+                post: q2,
+            },
+        ) if action == a2 => {
+            *pre = pre.join(*p2);
+            *post = post.join(*q2);
+        }
+        (Stmt::While { body, .. }, Stmt::While { body: b2, .. }) => {
+            join_conditions(body, b2, along.map(|(_, rest)| rest));
+        }
+        (
+            Stmt::If {
+                then, otherwise, ..
+            },
+            Stmt::If {
+                then: t2,
+                otherwise: o2,
+                ..
+            },
+        ) => {
+            let (t_at, o_at) = match along {
+                Some((1, rest)) => (None, Some(rest)),
+                Some((_, rest)) => (Some(rest), None),
+                None => (None, None),
+            };
+            join_conditions(then, t2, t_at);
+            join_conditions(otherwise, o2, o_at);
+        }
+        _ => {}
+    }
+}
+
+impl<D: Domain + Clone> Machine<'_, '_, D> {
+    fn finish(self, flow: Flow, prog: &[Stmt]) -> (Run, Option<Checkpoint<D>>) {
+        let stop = match flow {
+            Flow::Normal => Stop::Done(Termination::End),
+            Flow::Stop(s) => s,
+        };
+        // Taken where the run paused, before the enclosing loops ended their iterations.
+        let checkpoint = match &stop {
+            Stop::Hole { .. } | Stop::Breakpoint { .. } => self.paused.map(|mut c| {
+                c.conditions = prog.to_vec();
+                c
+            }),
+            Stop::Done(_) => None,
+        };
+        (
+            Run {
+                reward: self.reward,
+                stop,
+                skills: self.skills,
+            },
+            checkpoint,
+        )
+    }
 }
 
 enum Flow {
@@ -91,7 +287,7 @@ enum Flow {
 }
 
 /// Run `prog` in `domain` (already reset), treating inferred conditions as `mode` says.
-pub fn run<D: Domain + ?Sized>(
+pub fn run<D: Domain + Clone>(
     prog: &mut [Stmt],
     domain: &mut D,
     table: &Table<'_>,
@@ -106,6 +302,8 @@ pub fn run<D: Domain + ?Sized>(
         skills: 0,
         iterations: 0,
         loops: Vec::new(),
+        capture: false,
+        paused: None,
     };
     let mut path = Vec::new();
     let stop = match m.block(prog, &mut path) {
@@ -119,7 +317,104 @@ pub fn run<D: Domain + ?Sized>(
     }
 }
 
-impl<D: Domain + ?Sized> Machine<'_, '_, D> {
+impl<D: Domain + Clone> Machine<'_, '_, D> {
+    /// The checkpoint of a pause at `path`, if asked for.
+    fn pause(&mut self, path: &Path) {
+        // A short prefix is cheaper to run again than to copy.
+        if self.capture && self.skills >= MIN_PREFIX {
+            self.paused = Some(Checkpoint {
+                domain: self.domain.clone(),
+                path: path.clone(),
+                conditions: Vec::new(),
+                reward: self.reward,
+                skills: self.skills,
+                iterations: self.iterations,
+                loops: self.loops.clone(),
+            });
+        }
+    }
+
+    /// The iterations of a loop already on `self.loops`, which it leaves.
+    fn run_loop(&mut self, cond: Lit, body: &mut [Stmt], path: &mut Path) -> Flow {
+        let flow = loop {
+            if let Some(t) = self.domain.status() {
+                break Flow::Stop(Stop::Done(t));
+            }
+            if self.iterations >= MAX_ITERATIONS {
+                break Flow::Stop(Stop::Done(Termination::Limit));
+            }
+            if !self.table.lit(self.domain, cond) {
+                break Flow::Normal;
+            }
+            self.iterations += 1;
+            let flow = self.block(body, path);
+            self.domain.end_iteration();
+            if let Flow::Stop(s) = flow {
+                break Flow::Stop(s);
+            }
+        };
+        self.loops.pop();
+        flow
+    }
+
+    /// Go on in `block` from the statement `target` leads to: enter the compound statements on
+    /// the way as the paused run was inside them (the loop's iteration goes on, the branch taken
+    /// stays taken), then run the rest of each block as usual.
+    fn resume_block(&mut self, block: &mut [Stmt], path: &mut Path, target: &[(u16, u8)]) -> Flow {
+        let Some((&(first, branch), rest)) = target.split_first() else {
+            return self.block(block, path);
+        };
+        let first = first as usize;
+        for (i, s) in block.iter_mut().enumerate().skip(first) {
+            path.push((i as u16, 0));
+            let flow = if i == first && !rest.is_empty() {
+                self.resume_stmt(s, path, branch, rest)
+            } else {
+                self.stmt(s, path)
+            };
+            path.pop();
+            if let Flow::Stop(stop) = flow {
+                return Flow::Stop(stop);
+            }
+        }
+        Flow::Normal
+    }
+
+    fn resume_stmt(
+        &mut self,
+        s: &mut Stmt,
+        path: &mut Path,
+        branch: u8,
+        rest: &[(u16, u8)],
+    ) -> Flow {
+        match s {
+            Stmt::While { cond, body } => {
+                // Inside an iteration: the loop is on `self.loops` already.
+                let flow = self.resume_block(body, path, rest);
+                self.domain.end_iteration();
+                if let Flow::Stop(s) = flow {
+                    self.loops.pop();
+                    return Flow::Stop(s);
+                }
+                self.run_loop(*cond, body, path)
+            }
+            Stmt::If {
+                then, otherwise, ..
+            } => {
+                if branch == 1 {
+                    if let Some(last) = path.last_mut() {
+                        last.1 = 1;
+                    }
+                    self.resume_block(otherwise, path, rest)
+                } else {
+                    self.resume_block(then, path, rest)
+                }
+            }
+            // Not a compound statement: the program is not the one paused; run from here.
+            other => self.stmt(other, path),
+        }
+    }
+
     fn block(&mut self, block: &mut [Stmt], path: &mut Path) -> Flow {
         for (i, s) in block.iter_mut().enumerate() {
             path.push((i as u16, 0));
@@ -147,6 +442,7 @@ impl<D: Domain + ?Sized> Machine<'_, '_, D> {
                     let state = self.table.state(self.domain);
                     // ACTION-LAZYBRANCH applies here: the completer inserts the branch.
                     if self.mode == Mode::Infer && !pre.bottom && !pre.admits(state) {
+                        self.pause(path);
                         return Flow::Stop(Stop::Breakpoint {
                             path: path.clone(),
                             state,
@@ -168,27 +464,8 @@ impl<D: Domain + ?Sized> Machine<'_, '_, D> {
                 }
             }
             Stmt::While { cond, body } => {
-                let cond = *cond;
-                self.loops.push((cond, self.domain.agent_position()));
-                let flow = loop {
-                    if let Some(t) = self.domain.status() {
-                        break Flow::Stop(Stop::Done(t));
-                    }
-                    if self.iterations >= MAX_ITERATIONS {
-                        break Flow::Stop(Stop::Done(Termination::Limit));
-                    }
-                    if !self.table.lit(self.domain, cond) {
-                        break Flow::Normal;
-                    }
-                    self.iterations += 1;
-                    let flow = self.block(body, path);
-                    self.domain.end_iteration();
-                    if let Flow::Stop(s) = flow {
-                        break Flow::Stop(s);
-                    }
-                };
-                self.loops.pop();
-                flow
+                self.loops.push((*cond, self.domain.agent_position()));
+                self.run_loop(*cond, body, path)
             }
             Stmt::If {
                 cond,
@@ -205,6 +482,7 @@ impl<D: Domain + ?Sized> Machine<'_, '_, D> {
                 }
             }
             Stmt::Hole(kind) => {
+                self.pause(path);
                 let closes_loop = self.loops.last().is_some_and(|&(cond, start)| {
                     self.domain.agent_position() != start && self.table.lit(self.domain, cond)
                 });

@@ -110,6 +110,35 @@ fn the_search_is_deterministic() {
 }
 
 #[test]
+fn resuming_from_the_parents_runs_changes_nothing_but_the_cost() {
+    // Children go on from where their parent's runs paused; the search must be exactly the one
+    // that runs every candidate from the start, as the artifact does.
+    for (task, rounds) in [(Task::Maze, 3), (Task::CleanHouse, 1), (Task::Seeder, 1)] {
+        let mut cfg = Config {
+            rounds,
+            rollouts: if task == Task::Seeder { 4 } else { 1000 },
+            ..config()
+        };
+        let resumed = run_synth(task, &cfg);
+        cfg.params.resume = false;
+        let scratch = run_synth(task, &cfg);
+        assert_eq!(resumed.source, scratch.source, "{task:?}");
+        assert_eq!(resumed.best_source, scratch.best_source, "{task:?}");
+        assert_eq!(resumed.counters.programs, scratch.counters.programs, "{task:?}");
+        assert_eq!(resumed.search_seeds, scratch.search_seeds, "{task:?}");
+        // Runs that pause early keep no checkpoint (cleanHouse's mostly do); seeder's long runs
+        // save most of their steps.
+        let factor = if task == Task::Seeder { 2 } else { 1 };
+        assert!(
+            resumed.counters.env_steps * factor < scratch.counters.env_steps,
+            "{task:?}: {} against {} steps",
+            resumed.counters.env_steps,
+            scratch.counters.env_steps
+        );
+    }
+}
+
+#[test]
 fn held_out_failures_join_the_search_seeds() {
     // One search seed is not enough for maze: the first program overfits, the validation finds a
     // failing held-out seed, and the next round searches with it.
