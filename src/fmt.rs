@@ -56,6 +56,21 @@ pub fn format_source(src: &str) -> Option<String> {
     errs.is_empty().then(|| format_module(&m, src))
 }
 
+/// A condition in the canonical layout (`not present(marker) and frontIsClear()`).
+pub fn format_cond(c: &Cond) -> String {
+    let mut p = Printer {
+        src: "",
+        comments: &[],
+        next: 0,
+        out: String::new(),
+        indent: 0,
+        last_end: 0,
+        at_block_start: true,
+    };
+    p.cond(c, 0);
+    p.out
+}
+
 fn item_start(item: &Item) -> usize {
     match item {
         Item::Stmt(s) => stmt_start(s),

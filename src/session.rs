@@ -28,6 +28,8 @@ pub struct Compiled {
     pub diagnostics: Vec<Diagnostic>,
     /// The modules read, the main one first.
     pub modules: Vec<LoadedModule>,
+    /// What the names of the program refer to (for tools), also when there are errors.
+    pub names: check::Names,
 }
 
 impl Session {
@@ -46,6 +48,16 @@ impl Session {
     /// Add source text under a display name.
     pub fn add_source(&mut self, name: impl Into<String>, text: impl Into<String>) -> FileId {
         self.map.add(name, text)
+    }
+
+    /// Add the text of the file at `path` without reading the file (an editor's unsaved buffer). As
+    /// with [`Session::add_path`], the file's folder is searched for the modules it imports.
+    pub fn add_source_at(&mut self, path: &Path, text: impl Into<String>) -> FileId {
+        let id = self.map.add(path.display().to_string(), text);
+        if let Some(dir) = path.parent() {
+            self.dirs.push((id, dir.to_path_buf()));
+        }
+        id
     }
 
     /// Read a file (its folder is searched for the modules it imports). Invalid UTF-8 becomes a
@@ -109,9 +121,10 @@ impl Session {
                 None => loaded.diagnostics.push(unknown_env(env)),
             }
         }
-        let (program, check_diags) = check::check(&loaded.modules, env_info, self.options);
+        let checked = check::check(&loaded.modules, env_info, self.options);
+        let program = checked.program;
         let mut diagnostics = loaded.diagnostics;
-        diagnostics.extend(check_diags);
+        diagnostics.extend(checked.diagnostics);
         diagnostics.sort_by_key(|d| d.span().map(|s| (s.file, s.start)));
         let program = if diag::has_errors(&diagnostics) {
             None
@@ -122,6 +135,7 @@ impl Session {
             program,
             diagnostics,
             modules: loaded.modules,
+            names: checked.names,
         }
     }
 

@@ -8,11 +8,13 @@ use crate::ast::{self, CondKind, Item, StmtKind};
 use crate::diag::{did_you_mean, Diagnostic, IntoDiagnostic};
 
 mod error;
+mod names;
 use crate::domain::{DomainInfo, Id};
 use crate::ir::{self, Arg, Args, Node, Program, MAX_ARGS};
 use crate::resolve::{find_domain, LoadedModule};
 use crate::span::Span;
 pub use error::{CheckError, Place};
+pub use names::{DefKind, Definition, Names};
 use std::collections::HashMap;
 
 /// Procedures may call each other at most this deep.
@@ -102,6 +104,20 @@ struct Checker {
     params: Vec<(String, String)>,
     /// Calls made by the procedure being checked: (callee index, span).
     calls: Vec<(u32, Span)>,
+    names: Names,
+    /// Definitions in scope by kind and name: index into `names.defs`.
+    def_index: HashMap<(DefKind, String), usize>,
+    /// `names.defs` index of each parameter of the procedure being checked.
+    param_defs: Vec<usize>,
+}
+
+/// What checking produces.
+pub struct Checked {
+    /// Present only when there is no error.
+    pub program: Option<Program>,
+    pub diagnostics: Vec<Diagnostic>,
+    /// What every name refers to (for tools), also when there are errors.
+    pub names: Names,
 }
 
 /// Check loaded modules against a domain. `env` is the domain named by `--env`, if any.
@@ -109,7 +125,7 @@ pub fn check(
     modules: &[LoadedModule],
     env: Option<&'static DomainInfo>,
     opts: CheckOptions,
-) -> (Option<Program>, Vec<Diagnostic>) {
+) -> Checked {
     let mut c = Checker {
         errors: Vec::new(),
         scope: Scope {
@@ -123,6 +139,9 @@ pub fn check(
         domain: env,
         params: Vec::new(),
         calls: Vec::new(),
+        names: Names::default(),
+        def_index: HashMap::new(),
+        param_defs: Vec::new(),
     };
     // 1. The domain: from --env and from the modules that declare one; they must agree.
     for m in modules {
@@ -189,6 +208,14 @@ pub fn check(
             .map(|p| p.params.clone())
             .unwrap_or_default();
         c.calls.clear();
+        c.param_defs = d
+            .params
+            .iter()
+            .map(|p| {
+                let ty = p.ty.as_ref().map(|t| t.name.clone());
+                c.define(DefKind::Parameter, &p.name, p.span, Vec::new(), ty)
+            })
+            .collect();
         let body = c.block(&d.body);
         call_graph.push(std::mem::take(&mut c.calls));
         procs.push(ir::Proc {
@@ -199,6 +226,7 @@ pub fn check(
         });
     }
     c.params.clear();
+    c.param_defs.clear();
     let mut body = Vec::new();
     if let Some(main) = modules.first() {
         let top: Vec<ast::Stmt> = main
@@ -235,10 +263,55 @@ pub fn check(
         }),
         _ => None,
     };
-    (program, diags)
+    Checked {
+        program,
+        diagnostics: diags,
+        names: c.names,
+    }
+}
+
+fn written_params(params: &[ast::Param]) -> Vec<(String, String)> {
+    params
+        .iter()
+        .map(|p| {
+            let ty = p.ty.as_ref().map(|t| t.name.clone()).unwrap_or_default();
+            (p.name.name.clone(), ty)
+        })
+        .collect()
 }
 
 impl Checker {
+    /// Record a definition that is now in scope; returns its index in `names.defs`.
+    fn define(
+        &mut self,
+        kind: DefKind,
+        name: &ast::Ident,
+        decl: Span,
+        params: Vec<(String, String)>,
+        ty: Option<String>,
+    ) -> usize {
+        let index = self.names.defs.len();
+        self.names.defs.push(Definition {
+            kind,
+            name: name.name.clone(),
+            span: name.span,
+            decl,
+            params,
+            ty,
+        });
+        if kind != DefKind::Parameter {
+            self.def_index.insert((kind, name.name.clone()), index);
+        }
+        index
+    }
+
+    /// Record that the name at `span` refers to the definition of `name` of that kind.
+    fn refer(&mut self, kind: DefKind, name: &str, span: Span) {
+        if let Some(&d) = self.def_index.get(&(kind, name.to_string())) {
+            self.names.refs.push((span, d));
+        }
+    }
+
     fn declare_domain(&mut self, m: &LoadedModule) {
         let info = m.ast.items.iter().find_map(|i| match i {
             Item::Domain(n, _) => find_domain(&n.name),
@@ -255,12 +328,13 @@ impl Checker {
                     });
                 } else {
                     self.scope.types.insert(name.name.clone(), name.span);
+                    self.define(DefKind::Type, name, item.span(), Vec::new(), None);
                 }
             }
         }
         for item in &m.ast.items {
             match item {
-                Item::Object { name, ty, .. } => {
+                Item::Object { name, ty, span } => {
                     self.known_type(ty);
                     let host = info.and_then(|d| d.object_id(&name.name));
                     if host.is_none() {
@@ -282,6 +356,13 @@ impl Checker {
                         self.scope.objects.insert(
                             name.name.clone(),
                             (ty.name.clone(), host.unwrap_or(0), name.span),
+                        );
+                        self.define(
+                            DefKind::Object,
+                            name,
+                            *span,
+                            Vec::new(),
+                            Some(ty.name.clone()),
                         );
                     }
                 }
@@ -318,11 +399,14 @@ impl Checker {
                         host: host.unwrap_or(0),
                         span: sig.span,
                     };
-                    if is_pred {
+                    let kind = if is_pred {
                         self.scope.preds.insert(sig.name.name.clone(), s);
+                        DefKind::Predicate
                     } else {
                         self.scope.skills.insert(sig.name.name.clone(), s);
-                    }
+                        DefKind::Skill
+                    };
+                    self.define(kind, &sig.name, sig.span, written_params(&sig.params), None);
                 }
                 _ => {}
             }
@@ -340,6 +424,7 @@ impl Checker {
 
     fn known_type(&mut self, ty: &ast::Ident) -> bool {
         if self.scope.types.contains_key(&ty.name) {
+            self.refer(DefKind::Type, &ty.name, ty.span);
             return true;
         }
         let suggestion =
@@ -413,6 +498,13 @@ impl Checker {
                 index,
                 span: d.name.span,
             },
+        );
+        self.define(
+            DefKind::Procedure,
+            &d.name,
+            d.span,
+            written_params(&d.params),
+            None,
         );
     }
 
@@ -529,7 +621,9 @@ impl Checker {
 
     fn call_stmt(&mut self, call: &ast::Call) -> Option<Node> {
         let name = call.name.name.as_str();
-        match self.scope.kind(name) {
+        let kind = self.scope.kind(name);
+        self.refer_callable(kind.as_ref(), call);
+        match kind {
             Some(Callable::Skill) => {
                 let (types, host, decl) = {
                     let s = &self.scope.skills[name];
@@ -591,6 +685,16 @@ impl Checker {
         }
     }
 
+    fn refer_callable(&mut self, kind: Option<&Callable>, call: &ast::Call) {
+        let kind = match kind {
+            Some(Callable::Pred) => DefKind::Predicate,
+            Some(Callable::Skill) => DefKind::Skill,
+            Some(Callable::Proc) => DefKind::Procedure,
+            None => return,
+        };
+        self.refer(kind, &call.name.name, call.name.span);
+    }
+
     fn args(
         &mut self,
         call: &ast::Call,
@@ -613,9 +717,14 @@ impl Checker {
         let mut ok = call.args.len() == types.len();
         for (i, a) in call.args.iter().enumerate() {
             let found = if let Some(pi) = self.params.iter().position(|(n, _)| *n == a.name) {
+                if let Some(&d) = self.param_defs.get(pi) {
+                    self.names.refs.push((a.span, d));
+                }
                 Some((Arg::param(pi), self.params[pi].1.clone()))
             } else if let Some((ty, host, _)) = self.scope.objects.get(&a.name) {
-                Some((Arg::object(*host), ty.clone()))
+                let found = Some((Arg::object(*host), ty.clone()));
+                self.refer(DefKind::Object, &a.name, a.span);
+                found
             } else {
                 let candidates = self
                     .params
@@ -678,7 +787,9 @@ impl Checker {
             }
             CondKind::Pred(call) => {
                 let name = call.name.name.as_str();
-                match self.scope.kind(name) {
+                let kind = self.scope.kind(name);
+                self.refer_callable(kind.as_ref(), call);
+                match kind {
                     Some(Callable::Pred) => {
                         let (types, host, decl) = {
                             let s = &self.scope.preds[name];
