@@ -32,6 +32,7 @@ macro_rules! errln {
 
 mod check;
 mod convert;
+mod lsp;
 mod run;
 mod synth;
 mod world;
@@ -83,6 +84,8 @@ pub enum Command {
     World(world::WorldArgs),
     /// Convert a program between ReGuS and the LEAPS Karel DSL token format.
     Convert(convert::ConvertArgs),
+    /// Serve the Language Server Protocol on stdin/stdout (for editors).
+    Lsp(lsp::LspArgs),
 }
 
 /// Options every compiling command shares.
@@ -130,6 +133,7 @@ pub fn main() -> ExitCode {
         Command::Synth(a) => synth::synth(&ctx, a),
         Command::World(a) => world::world(&ctx, a),
         Command::Convert(a) => convert::convert(&ctx, a),
+        Command::Lsp(a) => lsp::lsp(&ctx, a),
     };
     ExitCode::from(code)
 }
