@@ -10,5 +10,6 @@ mod convert;
 mod fixtures;
 mod library;
 mod limits;
+mod lsp;
 mod support;
 mod synth;
