@@ -7,6 +7,7 @@
 mod artifact;
 mod cli;
 mod convert;
+mod editors;
 mod fixtures;
 mod library;
 mod limits;
