@@ -1,0 +1,2 @@
+" ReGuS programs.
+autocmd BufRead,BufNewFile *.regus setfiletype regus
