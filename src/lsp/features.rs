@@ -65,7 +65,7 @@ impl Analysis {
     }
 
     /// The LSP location of a span. Spans in the standard library point into a copy of the embedded
-    /// module written to the temporary folder when `materialize` is set, and nowhere otherwise.
+    /// module written to the user's cache when `materialize` is set, and nowhere otherwise.
     fn location(&self, span: Span, materialize: bool) -> Option<lsp::Location> {
         if (span.file.0 as usize) >= self.session.map.len() {
             return None;
@@ -84,14 +84,27 @@ impl Analysis {
     }
 }
 
-/// Write an embedded standard-library module to `<temp>/regusc-<version>-stdlib/<rel>` (unless an
-/// identical copy is there) so that an editor can open it.
+/// Write an embedded standard-library module to `<cache>/regusc/<version>/stdlib/<rel>` (unless an
+/// identical copy is there) so that an editor can open it. The cache is `$XDG_CACHE_HOME`, else
+/// `~/.cache` (`%LOCALAPPDATA%` on Windows), else the temporary folder.
 fn stdlib_copy(rel: &str, text: &str) -> Option<PathBuf> {
     if rel.split('/').any(|seg| seg.is_empty() || seg == "..") {
         return None;
     }
-    let root = std::env::temp_dir().join(format!("regusc-{}-stdlib", env!("CARGO_PKG_VERSION")));
-    let path = root.join(rel);
+    let var = |name: &str| {
+        std::env::var_os(name)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    let cache = var("XDG_CACHE_HOME")
+        .or_else(|| var("LOCALAPPDATA"))
+        .or_else(|| var("HOME").map(|h| h.join(".cache")))
+        .unwrap_or_else(std::env::temp_dir);
+    let path = cache
+        .join("regusc")
+        .join(env!("CARGO_PKG_VERSION"))
+        .join("stdlib")
+        .join(rel);
     if std::fs::read_to_string(&path).ok().as_deref() != Some(text) {
         std::fs::create_dir_all(path.parent()?).ok()?;
         std::fs::write(&path, text).ok()?;

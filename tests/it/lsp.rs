@@ -21,8 +21,11 @@ struct Client {
 
 impl Client {
     fn start() -> Client {
+        // Where the server writes its copies of embedded modules (for go to definition).
+        let cache = std::env::temp_dir().join(format!("regusc-lsp-cache-{}", std::process::id()));
         let mut child = Command::new(env!("CARGO_BIN_EXE_regusc"))
             .arg("lsp")
+            .env("XDG_CACHE_HOME", &cache)
             .current_dir(crate::support::root())
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
@@ -473,10 +476,14 @@ fn hover_definition_symbols_and_completion() {
         pos_of(&text, "frontIsClear", 0, 0),
     );
     let karel = d["uri"].as_str().expect("uri");
-    assert!(
-        karel.starts_with("file://") && karel.ends_with("/karel.regus"),
-        "{d}"
-    );
+    let cache = std::env::temp_dir().join(format!("regusc-lsp-cache-{}", std::process::id()));
+    let copy = cache.join(format!(
+        "regusc/{}/stdlib/karel.regus",
+        env!("CARGO_PKG_VERSION")
+    ));
+    assert_eq!(karel, file_uri(&copy), "{d}");
+    let embedded = std::fs::read_to_string(crate::support::root().join("stdlib/karel.regus"));
+    assert_eq!(std::fs::read_to_string(&copy).ok(), embedded.ok());
     assert_eq!(d["range"]["start"]["line"], 8);
 
     // The outline.
@@ -555,4 +562,5 @@ fn hover_definition_symbols_and_completion() {
     assert!(outside.iter().any(|l| l == "move"));
     assert!(!outside.iter().any(|l| l == "o"), "{outside:?}");
     shutdown(c);
+    let _ = std::fs::remove_dir_all(cache);
 }
