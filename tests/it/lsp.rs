@@ -564,3 +564,30 @@ fn hover_definition_symbols_and_completion() {
     shutdown(c);
     let _ = std::fs::remove_dir_all(cache);
 }
+
+#[test]
+fn a_problem_in_an_imported_module_is_shown_at_its_import() {
+    let dir = std::env::temp_dir().join(format!("regusc-lsp-import-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch");
+    let lib = "import karel;\n\ndef twice() {\n    turnleft();\n}\n";
+    std::fs::write(dir.join("lib.regus"), lib).expect("write");
+    let main = "// ✓ 😀\nimport karel;\nimport lib;\ntwice();\n";
+    let main_path = dir.join("main.regus");
+    let uri = file_uri(&main_path);
+    let mut c = initialize();
+    let published = c.open(&uri, main);
+    let d = &published["diagnostics"][0];
+    assert_eq!(published["diagnostics"].as_array().map(Vec::len), Some(1));
+    assert_eq!(d["code"], "E0101");
+    assert_eq!(d["range"]["start"], pos_of(main, "import lib", 0, 0));
+    assert_eq!(d["range"]["end"], pos_of(main, "import lib;", 0, 11));
+    let rel = &d["relatedInformation"][0];
+    assert_eq!(rel["location"]["uri"], file_uri(&dir.join("lib.regus")));
+    assert_eq!(
+        rel["location"]["range"]["start"],
+        pos_of(lib, "turnleft", 0, 0)
+    );
+    shutdown(c);
+    let _ = std::fs::remove_dir_all(&dir);
+}
