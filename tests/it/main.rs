@@ -7,8 +7,10 @@
 mod artifact;
 mod cli;
 mod convert;
+mod editors;
 mod fixtures;
 mod library;
 mod limits;
+mod lsp;
 mod support;
 mod synth;
