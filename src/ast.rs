@@ -38,8 +38,12 @@ pub enum Item {
     Import(Import),
     /// `domain karel;` (only in domain declaration modules)
     Domain(Ident, Span),
-    /// `type marker;`
-    Type(Ident, Span),
+    /// `type marker;`, or `type item: target;` (with a supertype)
+    Type {
+        name: Ident,
+        supertype: Option<Ident>,
+        span: Span,
+    },
     /// `object marker: marker;`
     Object { name: Ident, ty: Ident, span: Span },
     /// `pred present(o: marker);`
@@ -56,8 +60,8 @@ impl Item {
     pub fn span(&self) -> Span {
         match self {
             Item::Import(i) => i.span,
-            Item::Domain(_, s) | Item::Type(_, s) => *s,
-            Item::Object { span, .. } => *span,
+            Item::Domain(_, s) => *s,
+            Item::Type { span, .. } | Item::Object { span, .. } => *span,
             Item::Pred(s) | Item::Skill(s) => s.span,
             Item::Def(d) => d.span,
             Item::Stmt(s) => s.span,

@@ -171,9 +171,15 @@ impl Printer<'_> {
                 self.out.push_str(&n.name);
                 self.out.push(';');
             }
-            Item::Type(n, _) => {
+            Item::Type {
+                name, supertype, ..
+            } => {
                 self.out.push_str("type ");
-                self.out.push_str(&n.name);
+                self.out.push_str(&name.name);
+                if let Some(sup) = supertype {
+                    self.out.push_str(": ");
+                    self.out.push_str(&sup.name);
+                }
                 self.out.push(';');
             }
             Item::Object { name, ty, .. } => {

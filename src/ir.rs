@@ -143,18 +143,40 @@ pub struct Declarations {
     pub skills: Vec<Decl>,
     /// `(name, type, host id)`
     pub objects: Vec<(String, String, Id)>,
+    /// `(type, its supertype)` for every type declared with one (`type item: target;`).
+    pub supertypes: Vec<(String, String)>,
 }
 
 impl Declarations {
-    /// Every way to apply a declaration to objects of the right types: `(host id, arguments, text)`,
-    /// such as `(3, [0], "pickUp(marker)")`, in host-id order, objects in name order.
+    /// `sub <: sup`: the same type, or `sup` is reached through supertypes.
+    pub fn is_subtype(&self, sub: &str, sup: &str) -> bool {
+        let mut cur = sub;
+        for _ in 0..=self.supertypes.len() {
+            if cur == sup {
+                return true;
+            }
+            match self.supertypes.iter().find(|(t, _)| t == cur) {
+                Some((_, next)) => cur = next,
+                None => return false,
+            }
+        }
+        false
+    }
+
+    /// Every way to apply a declaration to objects of the right types (an object fits a parameter
+    /// when its type is the parameter's or below it): `(host id, arguments, text)`, such as
+    /// `(3, [0], "pickUp(marker)")`, in host-id order, objects in name order.
     pub fn instances(&self, decls: &[Decl]) -> Vec<(Id, Vec<Id>, String)> {
         let mut out = Vec::new();
         for d in decls {
             let mut tuples: Vec<(Vec<Id>, Vec<&str>)> = vec![(Vec::new(), Vec::new())];
             for ty in &d.params {
                 let objs: Vec<&(String, String, Id)> =
-                    self.objects.iter().filter(|(_, t, _)| t == ty).collect();
+                    self
+                    .objects
+                    .iter()
+                    .filter(|(_, t, _)| self.is_subtype(t, ty))
+                    .collect();
                 tuples = tuples
                     .into_iter()
                     .flat_map(|(ids, names)| {

@@ -72,7 +72,15 @@ pub enum CheckError {
         found: String,
         callee: String,
         span: Span,
+        /// `arg` is a parameter of the procedure being checked.
+        is_param: bool,
+        /// The expected type is below the found one (a parameter declared too wide).
+        wider: bool,
+        /// The objects the callee accepts there.
+        accepted: Vec<String>,
     },
+    #[error("cyclic type hierarchy")]
+    TypeCycle { chain: Vec<String>, span: Span },
     #[error("not a predicate")]
     NotAPredicate {
         name: String,
@@ -184,11 +192,25 @@ impl IntoDiagnostic for CheckError {
             )
             .with_label(span, format!("expected {expected}, found {found}"))
             .with_secondary(decl, "declared here"),
-            WrongType { arg, expected, found, callee, span } => {
+            WrongType { arg, expected, found, callee, span, is_param, wider, accepted } => {
+                let hint = if is_param && wider {
+                    format!("`{arg}` may be any `{found}`, and not every `{found}` is a `{expected}`: declare the parameter as `{arg}: {expected}`")
+                } else if accepted.is_empty() {
+                    format!("pass an object of type `{expected}`")
+                } else {
+                    format!("pass an object of type `{expected}`: {}", quote_list(&accepted))
+                };
                 Diagnostic::error("E0202", format!("`{callee}` expects an object of type `{expected}`, but `{arg}` is of type `{found}`"))
-                    .with_label(span, format!("this is a `{found}`"))
-                    .with_hint(format!("pass an object of type `{expected}`"))
+                    .with_label(span, format!("this is a `{found}`, not a `{expected}`"))
+                    .with_hint(hint)
             }
+            TypeCycle { chain, span } => Diagnostic::error(
+                "E0118",
+                format!("type `{}` is its own supertype", chain.first().cloned().unwrap_or_default()),
+            )
+            .with_label(span, "this supertype leads back to the type being declared")
+            .with_note(format!("supertypes: {}", chain.join(" : ")))
+            .with_hint("object types form a tree: remove one of the `: supertype` links"),
             NotAPredicate { name, what, span } => Diagnostic::error("E0203", format!("{what} `{name}` used as a condition"))
                 .with_label(span, format!("a {what} acts; it has no truth value"))
                 .with_hint("conditions are predicates, `not`, `and`, `or`"),

@@ -46,7 +46,8 @@ enum Callable {
 }
 
 struct Scope {
-    types: HashMap<String, Span>,
+    /// Object types: name → (span of the name, supertype once checked).
+    types: HashMap<String, (Span, Option<String>)>,
     objects: HashMap<String, (String, Id, Span)>,
     preds: HashMap<String, Sig>,
     skills: HashMap<String, Sig>,
@@ -73,11 +74,34 @@ impl Scope {
             .map(|(n, (t, h, _))| (n.clone(), t.clone(), *h))
             .collect();
         objects.sort();
+        let mut supertypes: Vec<(String, String)> = self
+            .types
+            .iter()
+            .filter_map(|(n, (_, sup))| sup.as_ref().map(|s| (n.clone(), s.clone())))
+            .collect();
+        supertypes.sort();
         ir::Declarations {
             predicates: decls(&self.preds),
             skills: decls(&self.skills),
             objects,
+            supertypes,
         }
+    }
+
+    /// `sub <: sup`: equal, or `sup` is reached by following supertypes (which are acyclic once
+    /// checked; the walk is bounded anyway).
+    fn is_subtype(&self, sub: &str, sup: &str) -> bool {
+        let mut cur = sub;
+        for _ in 0..=self.types.len() {
+            if cur == sup {
+                return true;
+            }
+            match self.types.get(cur).and_then(|(_, s)| s.as_deref()) {
+                Some(next) => cur = next,
+                None => return false,
+            }
+        }
+        false
     }
 
     fn kind(&self, name: &str) -> Option<Callable> {
@@ -145,7 +169,7 @@ pub fn check(
         let is_domain = m.ast.items.iter().any(|i| matches!(i, Item::Domain(..)));
         for item in &m.ast.items {
             match item {
-                Item::Type(..) | Item::Object { .. } | Item::Pred(_) | Item::Skill(_)
+                Item::Type { .. } | Item::Object { .. } | Item::Pred(_) | Item::Skill(_)
                     if !is_domain =>
                 {
                     c.errors
@@ -244,9 +268,13 @@ impl Checker {
             Item::Domain(n, _) => find_domain(&n.name),
             _ => None,
         });
+        let mut declared: Vec<(&ast::Ident, &ast::Ident)> = Vec::new();
         for item in &m.ast.items {
-            if let Item::Type(name, _) = item {
-                if let Some(first) = self.scope.types.get(&name.name) {
+            if let Item::Type {
+                name, supertype, ..
+            } = item
+            {
+                if let Some((first, _)) = self.scope.types.get(&name.name) {
                     self.errors.push(CheckError::Duplicate {
                         what: "type",
                         name: name.name.clone(),
@@ -254,10 +282,16 @@ impl Checker {
                         first: *first,
                     });
                 } else {
-                    self.scope.types.insert(name.name.clone(), name.span);
+                    self.scope
+                        .types
+                        .insert(name.name.clone(), (name.span, None));
+                    if let Some(sup) = supertype {
+                        declared.push((name, sup));
+                    }
                 }
             }
         }
+        self.declare_supertypes(&declared);
         for item in &m.ast.items {
             match item {
                 Item::Object { name, ty, .. } => {
@@ -327,6 +361,50 @@ impl Checker {
                 _ => {}
             }
         }
+    }
+
+    /// Link each `type a: b;` to its supertype: an unknown supertype is reported (and left out), and
+    /// so is every link that closes a cycle, so that the hierarchy the checker uses is a forest.
+    fn declare_supertypes(&mut self, declared: &[(&ast::Ident, &ast::Ident)]) {
+        for (name, sup) in declared {
+            if !self.known_type(sup) {
+                continue;
+            }
+            // Would `name <: sup` close a cycle (is `name` already above `sup`)?
+            if self.scope.is_subtype(&sup.name, &name.name) {
+                let mut chain = vec![name.name.clone()];
+                let mut cur = sup.name.clone();
+                while cur != name.name && chain.len() <= self.scope.types.len() {
+                    chain.push(cur.clone());
+                    cur = match self.scope.types.get(&cur).and_then(|(_, s)| s.clone()) {
+                        Some(n) => n,
+                        None => break,
+                    };
+                }
+                chain.push(name.name.clone());
+                self.errors.push(CheckError::TypeCycle {
+                    chain,
+                    span: sup.span,
+                });
+                continue;
+            }
+            if let Some(entry) = self.scope.types.get_mut(&name.name) {
+                entry.1 = Some(sup.name.clone());
+            }
+        }
+    }
+
+    /// The objects whose type is `ty` or below it, by name.
+    fn objects_of(&self, ty: &str) -> Vec<String> {
+        let mut v: Vec<String> = self
+            .scope
+            .objects
+            .iter()
+            .filter(|(_, (t, _, _))| self.scope.is_subtype(t, ty))
+            .map(|(n, _)| n.clone())
+            .collect();
+        v.sort();
+        v
     }
 
     fn first_definition(&self, name: &str) -> Option<Span> {
@@ -641,13 +719,18 @@ impl Checker {
                 None
             };
             if let (Some((arg, ty)), Some(want)) = (found, types.get(i)) {
-                if !ty.is_empty() && !want.is_empty() && ty != *want {
+                if !ty.is_empty() && !want.is_empty() && !self.scope.is_subtype(&ty, want) {
+                    let is_param = self.params.iter().any(|(n, _)| *n == a.name);
+                    let accepted = self.objects_of(want);
                     self.errors.push(CheckError::WrongType {
                         arg: a.name.clone(),
                         expected: want.clone(),
+                        wider: self.scope.is_subtype(want, &ty),
                         found: ty,
                         callee: call.name.name.clone(),
                         span: a.span,
+                        is_param,
+                        accepted,
                     });
                     ok = false;
                 }

@@ -96,13 +96,19 @@ impl Lower<'_> {
                     .collect::<R<Vec<_>>>()?;
                 Ok(Item::Import(Import { path: segs, span }))
             }
-            Rule::domain_decl | Rule::type_decl => {
+            Rule::domain_decl => {
                 let _kw = self.next(&parent, &mut it, "keyword")?;
                 let name = self.ident(self.next(&parent, &mut it, "name")?)?;
-                Ok(if rule == Rule::domain_decl {
-                    Item::Domain(name, span)
-                } else {
-                    Item::Type(name, span)
+                Ok(Item::Domain(name, span))
+            }
+            Rule::type_decl => {
+                let _kw = self.next(&parent, &mut it, "keyword")?;
+                let name = self.ident(self.next(&parent, &mut it, "name")?)?;
+                let supertype = it.next().map(|t| self.ident(t)).transpose()?;
+                Ok(Item::Type {
+                    name,
+                    supertype,
+                    span,
                 })
             }
             Rule::object_decl => {
