@@ -171,8 +171,7 @@ impl Declarations {
         for d in decls {
             let mut tuples: Vec<(Vec<Id>, Vec<&str>)> = vec![(Vec::new(), Vec::new())];
             for ty in &d.params {
-                let objs: Vec<&(String, String, Id)> =
-                    self
+                let objs: Vec<&(String, String, Id)> = self
                     .objects
                     .iter()
                     .filter(|(_, t, _)| self.is_subtype(t, ty))

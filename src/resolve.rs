@@ -18,7 +18,7 @@ pub const MAX_MODULES: usize = 1000;
 
 /// The domains this build of regusc knows.
 pub fn domains() -> &'static [&'static DomainInfo] {
-    static ALL: [&DomainInfo; 1] = [&crate::karel::KAREL];
+    static ALL: [&DomainInfo; 2] = [&crate::karel::KAREL, &crate::minigrid::MINIGRID];
     &ALL
 }
 

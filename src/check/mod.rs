@@ -157,9 +157,28 @@ pub fn check(
                         name: name.name.clone(),
                         span: name.span,
                     }),
-                    // Only one domain exists so far; when there are several, a program that
-                    // brings in two of them must be rejected here.
-                    Some(d) => c.domain = Some(d),
+                    // A program runs in one domain: `--env` and every imported domain agree.
+                    Some(d) => {
+                        match c.domain {
+                            Some(prev) if prev.name != d.name => {
+                                // Point at the import that brings it in, if there is one.
+                                let import = modules.iter().flat_map(|m| &m.ast.items).find_map(
+                                    |i| match i {
+                                        Item::Import(imp) if imp.dotted() == d.name => {
+                                            Some(imp.path_span())
+                                        }
+                                        _ => None,
+                                    },
+                                );
+                                c.errors.push(CheckError::TwoDomains {
+                                    first: prev.name,
+                                    second: d.name,
+                                    span: import.unwrap_or(name.span),
+                                })
+                            }
+                            _ => c.domain = Some(d),
+                        }
+                    }
                 }
             }
         }
@@ -178,7 +197,14 @@ pub fn check(
                 _ => {}
             }
         }
-        if is_domain {
+        // A second domain (already reported, E0119) is not declared: its names would only clash.
+        let other_domain = m.ast.items.iter().any(|i| match i {
+            Item::Domain(n, _) => {
+                find_domain(&n.name).is_some_and(|d| c.domain.is_some_and(|cur| cur.name != d.name))
+            }
+            _ => false,
+        });
+        if is_domain && !other_domain {
             c.declare_domain(m);
         }
     }

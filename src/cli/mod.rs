@@ -32,6 +32,7 @@ macro_rules! errln {
 
 mod check;
 mod convert;
+mod env;
 mod run;
 mod synth;
 mod world;

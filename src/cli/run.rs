@@ -1,12 +1,14 @@
 //! `regusc run` and `regusc eval`.
 
 use super::check::new_session;
+use super::env::Env;
 use super::{print_plain, CompileArgs, Ctx, Format};
 use crate::diag::{self, Diagnostic};
-use crate::domain::{Domain, Termination};
+use crate::domain::Termination;
 use crate::eval::{self, Limits, Outcome, Trace};
 use crate::ir::Program;
-use crate::karel::{render, resolve_task, Karel, Task, World, WorldSpans};
+use crate::karel::Karel;
+use crate::minigrid::MiniGrid;
 use crate::session::Session;
 use crate::span::FileId;
 use rayon::prelude::*;
@@ -98,8 +100,6 @@ fn compile(
     if !compiled.diagnostics.is_empty() {
         report(ctx, &s, &compiled.diagnostics, format);
     }
-    // Karel is the only domain so far, so every program that compiles runs in a `Karel`; a second
-    // domain brings its environment here.
     let program = compiled.program.ok_or(1u8)?;
     Ok((s, program))
 }
@@ -113,12 +113,15 @@ fn report(ctx: &Ctx, s: &Session, diags: &[Diagnostic], format: Format) {
 }
 
 /// The `--task` flag, if given (an unknown name is a usage error).
-pub(super) fn task_flag(ctx: &Ctx, flag: Option<&str>) -> Result<Option<Task>, u8> {
+pub(super) fn task_flag<D: Env>(ctx: &Ctx, flag: Option<&str>) -> Result<Option<D::Task>, u8>
+where
+    D::State: Clone + Send + Sync,
+{
     let Some(name) = flag else { return Ok(None) };
-    match Task::from_name(name) {
+    match D::task_from_name(name) {
         Some(t) => Ok(Some(t)),
         None => {
-            let names: Vec<&str> = Task::ALL.iter().map(|t| t.name()).collect();
+            let names: Vec<&str> = D::tasks().into_iter().map(D::task_name).collect();
             let hint = match diag::did_you_mean(name, names.iter().copied()) {
                 Some(s) => format!("did you mean `{s}`?"),
                 None => format!("the tasks are: {}", names.join(", ")),
@@ -132,25 +135,48 @@ pub(super) fn task_flag(ctx: &Ctx, flag: Option<&str>) -> Result<Option<Task>, u
     }
 }
 
-/// `--env` and `--task` of the commands that need both and run no program file (`synth`, `world`):
-/// the environment must be Karel, the only one so far.
-pub(super) fn env_and_task(ctx: &Ctx, env: &str, task: &str) -> Result<Task, u8> {
-    if env != "karel" {
-        print_plain(ctx, &crate::session::unknown_env(env));
-        return Err(2);
+/// The environment named by `--env` of the commands that run no program file (`synth`, `world`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum EnvName {
+    Karel,
+    MiniGrid,
+}
+
+/// `--env` of `synth` and `world`; an unknown name is a usage error.
+pub(super) fn env_name(ctx: &Ctx, env: &str) -> Result<EnvName, u8> {
+    match env {
+        "karel" => Ok(EnvName::Karel),
+        "minigrid" => Ok(EnvName::MiniGrid),
+        _ => {
+            print_plain(ctx, &crate::session::unknown_env(env));
+            Err(2)
+        }
     }
-    task_flag(ctx, Some(task))?.ok_or(2)
+}
+
+/// `--task` of the commands that need one and run no program file (`synth`, `world`).
+pub(super) fn required_task<D: Env>(ctx: &Ctx, task: &str) -> Result<D::Task, u8>
+where
+    D::State: Clone + Send + Sync,
+{
+    task_flag::<D>(ctx, Some(task))?.ok_or(2)
 }
 
 /// The task a program file's name suggests: its stem up to the first dot (`maze.regus`,
 /// `maze.leftwall.regus` → `maze`).
-fn stem_task(file: &Path) -> Option<Task> {
+fn stem_task<D: Env>(file: &Path) -> Option<D::Task>
+where
+    D::State: Clone + Send + Sync,
+{
     let name = file.file_name().and_then(|s| s.to_str()).unwrap_or("");
-    Task::from_name(name.split('.').next().unwrap_or(""))
+    D::task_from_name(name.split('.').next().unwrap_or(""))
 }
 
-fn no_task(ctx: &Ctx) -> u8 {
-    let names: Vec<&str> = Task::ALL.iter().map(|t| t.name()).collect();
+fn no_task<D: Env>(ctx: &Ctx) -> u8
+where
+    D::State: Clone + Send + Sync,
+{
+    let names: Vec<&str> = D::tasks().into_iter().map(D::task_name).collect();
     print_plain(
         ctx,
         &Diagnostic::error("E0505", "no task given")
@@ -161,30 +187,28 @@ fn no_task(ctx: &Ctx) -> u8 {
 
 /// Pick the task of a world: the flag, else the world's `task` line, else the program's stem; then
 /// check that the world has what the task reads.
-fn world_task(
-    w: &World,
-    spans: &WorldSpans,
-    flag: Option<Task>,
+fn world_task<D: Env>(
+    w: &D::State,
+    spans: &D::Spans,
+    flag: Option<D::Task>,
     file: &Path,
-) -> Result<Task, Diagnostic> {
-    let requested = flag.or(if w.task.is_none() {
-        stem_task(file)
-    } else {
-        None
-    });
-    let task = resolve_task(w, spans, requested).map_err(diag::IntoDiagnostic::into_diagnostic)?;
-    task.check_world(w, spans)
-        .map_err(diag::IntoDiagnostic::into_diagnostic)?;
-    Ok(task)
+) -> Result<D::Task, Diagnostic>
+where
+    D::State: Clone + Send + Sync,
+{
+    D::world_task(w, spans, flag, stem_task::<D>(file))
 }
 
 /// Read and check a world file; its diagnostics are rendered against the session's source map.
-fn load_world(
+fn load_world<D: Env>(
     ctx: &Ctx,
     s: &mut Session,
     path: &Path,
     format: Format,
-) -> Result<(World, FileId, WorldSpans), u8> {
+) -> Result<(D::State, FileId, D::Spans), u8>
+where
+    D::State: Clone + Send + Sync,
+{
     let bytes = std::fs::read(path).map_err(|e| {
         print_plain(
             ctx,
@@ -199,10 +223,10 @@ fn load_world(
         report(ctx, s, &pre, format);
         return Err(1);
     }
-    match World::parse_spanned(s.map.text(id), id) {
+    match D::parse_world(s.map.text(id), id) {
         Ok((w, spans)) => Ok((w, id, spans)),
-        Err(e) => {
-            report(ctx, s, &[diag::IntoDiagnostic::into_diagnostic(e)], format);
+        Err(d) => {
+            report(ctx, s, &[d], format);
             Err(1)
         }
     }
@@ -217,48 +241,54 @@ fn outcome_json(o: &Outcome) -> serde_json::Value {
 }
 
 pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
-    let (mut s, program) = match compile(ctx, &a.compile, &a.file, a.check_annotations, a.format) {
+    let (s, program) = match compile(ctx, &a.compile, &a.file, a.check_annotations, a.format) {
         Ok(x) => x,
         Err(code) => return code,
     };
-    let flag = match task_flag(ctx, a.task.as_deref()) {
+    match program.domain.name {
+        "minigrid" => run_in::<MiniGrid>(ctx, a, s, program),
+        _ => run_in::<Karel>(ctx, a, s, program),
+    }
+}
+
+fn run_in<D: Env>(ctx: &Ctx, a: RunArgs, mut s: Session, program: Program) -> u8
+where
+    D::State: Clone + Send + Sync,
+{
+    let flag = match task_flag::<D>(ctx, a.task.as_deref()) {
         Ok(t) => t,
         Err(code) => return code,
     };
     let world = match &a.world {
-        Some(p) => match load_world(ctx, &mut s, p, a.format) {
+        Some(p) => match load_world::<D>(ctx, &mut s, p, a.format) {
             Ok(w) => Some(w),
             Err(code) => return code,
         },
         None => None,
     };
     let task = match &world {
-        Some((w, _, spans)) => match world_task(w, spans, flag, &a.file) {
+        Some((w, _, spans)) => match world_task::<D>(w, spans, flag, &a.file) {
             Ok(t) => t,
             Err(d) => {
                 report(ctx, &s, &[d], a.format);
                 return 1;
             }
         },
-        None => match flag.or_else(|| stem_task(&a.file)) {
+        None => match flag.or_else(|| stem_task::<D>(&a.file)) {
             Some(t) => t,
-            None => return no_task(ctx),
+            None => return no_task::<D>(ctx),
         },
     };
-    let mut karel = Karel::new(task);
-    karel.set_recording(a.render || a.svg.is_some());
+    let mut env = D::new(task);
+    env.set_recording(a.render || a.svg.is_some());
     match &world {
-        Some((w, _, _)) => karel.reset_state(w),
-        None => karel.reset_seed(a.seed.unwrap_or(0)),
+        Some((w, _, _)) => env.reset_state(w),
+        None => env.reset_seed(a.seed.unwrap_or(0)),
     }
     let mut trace = Trace::default();
-    let outcome = eval::run_observed(&program, &mut karel, Limits::default(), &mut trace);
+    let outcome = eval::run_observed(&program, &mut env, Limits::default(), &mut trace);
     if let Some(path) = &a.svg {
-        let svg = if a.animate {
-            render::svg(karel.frames(), true)
-        } else {
-            render::svg(&[karel.world()], false)
-        };
+        let svg = env.svg(a.animate);
         if let Err(e) = std::fs::write(path, svg) {
             print_plain(
                 ctx,
@@ -297,7 +327,7 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
     match a.format {
         Format::Json => {
             let mut v = outcome_json(&outcome);
-            v["task"] = json!(task.name());
+            v["task"] = json!(D::task_name(task));
             v["skills"] = json!(outcome.skills);
             if let Some(obj) = start.as_object() {
                 for (k, x) in obj {
@@ -320,13 +350,15 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
             outln!("{v}");
         }
         Format::Human => {
-            let frames = karel.frames();
-            if a.render {
-                if let Some(f) = frames.first() {
-                    outln!("initial state:\n{}", render::ascii(f));
-                }
+            let frames = if a.render {
+                env.ascii_frames(ctx.color == crate::diag::ColorChoice::Always)
+            } else {
+                Vec::new()
+            };
+            if let Some(f) = frames.first() {
+                outln!("initial state:\n{f}");
             }
-            let mut total = karel_initial(&outcome, &trace);
+            let mut total = initial_reward(&outcome, &trace);
             for (i, t) in trace.steps.iter().enumerate() {
                 total += t.reward;
                 if a.trace {
@@ -342,15 +374,12 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
                         col
                     );
                 }
-                if a.render {
-                    if let Some(f) = frames.get(i + 1) {
-                        outln!(
-                            "after step {} ({}):\n{}",
-                            i + 1,
-                            program.skill_name(t.skill),
-                            render::ascii(f)
-                        );
-                    }
+                if let Some(f) = frames.get(i + 1) {
+                    outln!(
+                        "after step {} ({}):\n{f}",
+                        i + 1,
+                        program.skill_name(t.skill),
+                    );
                 }
             }
             let from = match &world {
@@ -362,7 +391,7 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
                 fmt_reward(outcome.reward),
                 outcome.steps,
                 outcome.terminated_by,
-                task.name(),
+                D::task_name(task),
                 from
             );
         }
@@ -374,7 +403,7 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
     0
 }
 
-fn karel_initial(o: &Outcome, t: &Trace) -> f64 {
+fn initial_reward(o: &Outcome, t: &Trace) -> f64 {
     o.reward - t.steps.iter().map(|s| s.reward).sum::<f64>()
 }
 
@@ -422,17 +451,27 @@ enum Start {
 }
 
 pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
-    let (mut s, program) = match compile(ctx, &a.compile, &a.file, false, a.format) {
+    let (s, program) = match compile(ctx, &a.compile, &a.file, false, a.format) {
         Ok(x) => x,
         Err(code) => return code,
     };
-    let flag = match task_flag(ctx, a.task.as_deref()) {
+    match program.domain.name {
+        "minigrid" => eval_in::<MiniGrid>(ctx, a, s, program),
+        _ => eval_in::<Karel>(ctx, a, s, program),
+    }
+}
+
+fn eval_in<D: Env>(ctx: &Ctx, a: EvalArgs, mut s: Session, program: Program) -> u8
+where
+    D::State: Clone + Send + Sync,
+{
+    let flag = match task_flag::<D>(ctx, a.task.as_deref()) {
         Ok(t) => t,
         Err(code) => return code,
     };
     // Every episode runs the same task: the flag's, else the first world's, else the file stem's.
     let mut task = flag;
-    let mut worlds: Vec<(World, FileId)> = Vec::new();
+    let mut worlds: Vec<(D::State, FileId)> = Vec::new();
     let starts: Vec<Start> = if a.worlds.is_empty() {
         let text = a.seeds.as_deref().unwrap_or("0..1000");
         match parse_seeds(text) {
@@ -455,9 +494,9 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
             }
         };
         for f in &files {
-            match load_world(ctx, &mut s, f, a.format) {
+            match load_world::<D>(ctx, &mut s, f, a.format) {
                 Ok((w, id, spans)) => {
-                    match world_task(&w, &spans, task, &a.file) {
+                    match world_task::<D>(&w, &spans, task, &a.file) {
                         Ok(t) => task = Some(t),
                         Err(d) => {
                             report(ctx, &s, &[d], a.format);
@@ -471,9 +510,9 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
         }
         (0..worlds.len()).map(Start::World).collect()
     };
-    let task = match task.or_else(|| stem_task(&a.file)) {
+    let task = match task.or_else(|| stem_task::<D>(&a.file)) {
         Some(t) => t,
-        None => return no_task(ctx),
+        None => return no_task::<D>(ctx),
     };
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(a.threads.unwrap_or(0))
@@ -492,7 +531,7 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
         starts
             .par_iter()
             .map_init(
-                || Karel::new(task),
+                || D::new(task),
                 |k, st| {
                     match st {
                         Start::Seed(seed) => k.reset_seed(*seed),
@@ -521,7 +560,7 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
             outln!(
                 "{}",
                 json!({
-                    "task": task.name(),
+                    "task": D::task_name(task),
                     "episodes": outcomes.len(),
                     "mean_reward": stats.mean,
                     "std_reward": stats.std,
@@ -533,7 +572,7 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
         Format::Human => {
             outln!(
                 "task {}  episodes {}  mean reward {:.4}  std {:.4}  success {:.1}%",
-                task.name(),
+                D::task_name(task),
                 outcomes.len(),
                 stats.mean,
                 stats.std,

@@ -1,9 +1,9 @@
 //! `regusc synth`: synthesize a program for a task from its rewards.
 
+use super::env::Env;
+use super::run::{env_name, required_task, EnvName};
 use super::{print_plain, Ctx, Format};
 use crate::diag::Diagnostic;
-use crate::domain::Domain;
-use crate::karel::{Karel, Task, KAREL};
 use crate::session::Session;
 use crate::synth::{self, Config, Synthesis, Vocabulary};
 use rayon::prelude::*;
@@ -94,10 +94,22 @@ impl From<StrategyArg> for synth::Strategy {
 }
 
 pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
-    let task = match super::run::env_and_task(ctx, &a.env, &a.task) {
+    match env_name(ctx, &a.env) {
+        Ok(EnvName::Karel) => synth_in::<crate::karel::Karel>(ctx, a),
+        Ok(EnvName::MiniGrid) => synth_in::<crate::minigrid::MiniGrid>(ctx, a),
+        Err(code) => code,
+    }
+}
+
+fn synth_in<D: Env>(ctx: &Ctx, a: SynthArgs) -> u8
+where
+    D::State: Clone + Send + Sync,
+{
+    let task = match required_task::<D>(ctx, &a.task) {
         Ok(t) => t,
         Err(code) => return code,
     };
+    let info = D::domain_info();
     if a.timeout.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
         print_plain(
             ctx,
@@ -107,16 +119,16 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         return 2;
     }
     // The declarations as the checker sees them.
-    let mut s = Session::with_env("karel");
+    let mut s = Session::with_env(info.name);
     let id = s.add_source("<synth>", "");
     let Some(decls) = s.compile(id).program.map(|p| p.declarations) else {
         return 1;
     };
-    let vocab = Vocabulary::new(&decls, &KAREL);
+    let vocab = Vocabulary::new(&decls, info);
     let sketch = match &a.sketch {
         None => None,
         Some(path) => {
-            let mut s = Session::with_env("karel");
+            let mut s = Session::with_env(info.name);
             s.options.sketch = true;
             let id = match s.add_path(path) {
                 Ok(id) => id,
@@ -142,7 +154,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
             }
         }
     };
-    let hard = matches!(task, Task::Seeder | Task::DoorKey);
+    let (hard, default_seeds, sub_goals) = D::synth_defaults(task);
     let mut params = synth::complete::Params::default();
     if hard {
         params.lambda = 0.2;
@@ -159,9 +171,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
     let cfg = Config {
         strategy: a.strategy.into(),
         seed: a.seed,
-        seeds: a
-            .seeds
-            .unwrap_or(if task == Task::Harvester { 1 } else { 5 }),
+        seeds: a.seeds.unwrap_or(default_seeds),
         rollouts: a.rollouts,
         max_loops: a.max_loops,
         params,
@@ -170,20 +180,15 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         holdout_start: 100_000,
         rounds: a.rounds,
         sketch,
-        // The artifact reaches doorKey's key (0.5) first, then the target.
-        sub_goals: if task == Task::DoorKey {
-            vec![0.5]
-        } else {
-            Vec::new()
-        },
+        sub_goals,
     };
     let make = |seed: u64| {
-        let mut k = Karel::new(task);
+        let mut k = D::new(task);
         k.reset_seed(seed);
         k
     };
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
-        let mut s = Session::with_env("karel");
+        let mut s = Session::with_env(info.name);
         let id = s.add_source("<synthesized>", source);
         let Some(program) = s.compile(id).program else {
             return seeds.map(|_| f64::NEG_INFINITY).collect();
@@ -191,7 +196,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         seeds
             .into_par_iter()
             .map_init(
-                || Karel::new(task),
+                || D::new(task),
                 |k, seed| {
                     k.reset_seed(seed);
                     crate::eval::run(&program, k, crate::eval::Limits::default()).reward
@@ -214,11 +219,11 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
             );
         }
     };
-    let result = synth::synthesize(&vocab, &KAREL, &make, &validate, &cfg, &mut progress);
+    let result = synth::synthesize(&vocab, info, &make, &validate, &cfg, &mut progress);
     if show {
         errln!();
     }
-    let text = program_text(&a, task, &result);
+    let text = program_text(&a, D::task_name(task), &result);
     if let Some(path) = &a.curve {
         let mut csv = String::from("rollout,environment_steps,programs,best_reward,seconds\n");
         for p in &curve {
@@ -251,7 +256,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
     match a.format {
         Format::Json => {
             let v = json!({
-                "task": task.name(),
+                "task": D::task_name(task),
                 "found": result.source.is_some(),
                 "program": text,
                 "search_seeds": result.search_seeds,
@@ -292,7 +297,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
 }
 
 /// The program with a header that says how it was found and how well it does.
-fn program_text(a: &SynthArgs, task: Task, r: &Synthesis) -> String {
+fn program_text(a: &SynthArgs, task: &str, r: &Synthesis) -> String {
     let seeds = r
         .search_seeds
         .iter()
@@ -300,9 +305,8 @@ fn program_text(a: &SynthArgs, task: Task, r: &Synthesis) -> String {
         .collect::<Vec<_>>()
         .join(", ");
     let mut header = vec![format!(
-        "// Synthesized by `regusc synth --env karel --task {} --seed {}`.",
-        task.name(),
-        a.seed
+        "// Synthesized by `regusc synth --env {} --task {task} --seed {}`.",
+        a.env, a.seed
     )];
     match (&r.source, &r.validation) {
         (Some(_), Some(v)) => {

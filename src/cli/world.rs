@@ -1,12 +1,14 @@
 //! `regusc world`: write a task's seeded initial state as a world file.
 
+use super::env::Env;
+use super::run::{env_name, required_task, EnvName};
 use super::{print_plain, Ctx};
 use crate::diag::Diagnostic;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct WorldArgs {
-    /// The environment (only `karel` has world files).
+    /// The environment (`karel` or `minigrid`).
     #[arg(long, default_value = "karel")]
     pub env: String,
     /// The task whose generator draws the state.
@@ -21,15 +23,26 @@ pub struct WorldArgs {
 }
 
 pub fn world(ctx: &Ctx, a: WorldArgs) -> u8 {
-    let task = match super::run::env_and_task(ctx, &a.env, &a.task) {
+    match env_name(ctx, &a.env) {
+        Ok(EnvName::Karel) => world_in::<crate::karel::Karel>(ctx, a),
+        Ok(EnvName::MiniGrid) => world_in::<crate::minigrid::MiniGrid>(ctx, a),
+        Err(code) => code,
+    }
+}
+
+fn world_in<D: Env>(ctx: &Ctx, a: WorldArgs) -> u8
+where
+    D::State: Clone + Send + Sync,
+{
+    let task = match required_task::<D>(ctx, &a.task) {
         Ok(t) => t,
         Err(code) => return code,
     };
     let text = format!(
         "// initial state of task {}, seed {}, drawn by regusc\n{}",
-        task.name(),
+        D::task_name(task),
         a.seed,
-        task.generate(a.seed).to_text()
+        D::world_text(task, a.seed)
     );
     match &a.out {
         Some(path) => {

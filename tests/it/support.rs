@@ -26,7 +26,7 @@ pub fn compile_fixture(path: &Path, sketch: bool, annotations: bool) -> (Session
     let env = header(&text, "env")
         .into_iter()
         .next()
-        .unwrap_or_else(|| "karel".into());
+        .unwrap_or_else(|| default_env(path).to_string());
     let mut s = if env == "none" {
         Session::new()
     } else {
@@ -58,6 +58,21 @@ pub fn compile_fixture(path: &Path, sketch: bool, annotations: bool) -> (Session
         c
     };
     (s, compiled)
+}
+
+/// The domain of a file under a folder (or a file) named after it (`programs/minigrid/...`,
+/// `stdlib/minigrid.regus`); Karel otherwise.
+pub fn default_env(path: &Path) -> &'static str {
+    let rel = path.strip_prefix(root()).unwrap_or(path);
+    rel.iter()
+        .filter_map(|c| Path::new(c).file_stem().and_then(|s| s.to_str()))
+        .find_map(|c| {
+            regusc::resolve::domains()
+                .iter()
+                .find(|d| d.name == c)
+                .map(|d| d.name)
+        })
+        .unwrap_or("karel")
 }
 
 pub fn render(s: &Session, diags: &[Diagnostic]) -> String {
