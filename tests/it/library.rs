@@ -1,11 +1,14 @@
-//! The program library `programs/karel/`: every program re-evaluated on seeds 0..1000. Each file's
-//! header states what it measures (`// measured on seeds 0..1000: success 92.4%, mean reward 0.950`);
-//! the test holds the header to it, and the snapshot keeps the whole table.
+//! The program library: every program of `programs/karel/` re-evaluated on seeds 0..1000, every
+//! program of `programs/minigrid/` on seeds 1..1000 (the artifact's evaluation seeds 1-999). Each
+//! file's header states what it measures (`// measured on seeds 0..1000: success 92.4%, mean reward
+//! 0.950`); the test holds the header to it, and the snapshots keep the whole tables.
 
 use rayon::prelude::*;
 use regusc::domain::Domain;
 use regusc::karel::{Karel, Task};
+use regusc::minigrid::MiniGrid;
 use regusc::session::Session;
+use std::ops::Range;
 
 struct Row {
     name: String,
@@ -15,29 +18,33 @@ struct Row {
     terminations: String,
 }
 
-fn evaluate(path: &std::path::Path) -> Row {
-    let name = path
-        .file_name()
+fn file_name(path: &std::path::Path) -> String {
+    path.file_name()
         .and_then(|n| n.to_str())
         .expect("name")
-        .to_string();
-    let task =
-        Task::from_name(name.split('.').next().expect("stem")).expect("file named after a task");
-    let mut s = Session::with_env("karel");
+        .to_string()
+}
+
+/// Run the program at `path` (in domain `env`) on `seeds`, in a domain made by `make`.
+fn evaluate<D: Domain + Send>(
+    path: &std::path::Path,
+    env: &str,
+    seeds: Range<u64>,
+    make: impl Fn() -> D + Sync + Send,
+) -> Row {
+    let name = file_name(path);
+    let mut s = Session::with_env(env);
     let id = s.add_path(path).expect("readable");
     let c = s.compile(id);
     let program = c
         .program
         .unwrap_or_else(|| panic!("{name}:\n{}", crate::support::render(&s, &c.diagnostics)));
-    let outcomes: Vec<regusc::eval::Outcome> = (0..1000u64)
+    let outcomes: Vec<regusc::eval::Outcome> = seeds
         .into_par_iter()
-        .map_init(
-            || Karel::new(task),
-            |k, seed| {
-                k.reset_seed(seed);
-                regusc::eval::run(&program, k, regusc::eval::Limits::default())
-            },
-        )
+        .map_init(&make, |k, seed| {
+            k.reset_seed(seed);
+            regusc::eval::run(&program, k, regusc::eval::Limits::default())
+        })
         .collect();
     let n = outcomes.len() as f64;
     let mean = outcomes.iter().map(|o| o.reward).sum::<f64>() / n;
@@ -66,11 +73,16 @@ fn evaluate(path: &std::path::Path) -> Row {
     }
 }
 
-#[test]
-fn every_program_on_1000_seeds() {
-    let dir = crate::support::root().join("programs/karel");
+/// The programs of one folder as a table; every header states its figures, and every `<task>.regus`
+/// solves every seed. Returns the table and the number of main programs.
+fn table(
+    folder: &str,
+    seeds: Range<u64>,
+    eval: impl Fn(&std::path::Path, &str, Range<u64>) -> Row,
+) -> (String, usize) {
+    let dir = crate::support::root().join(folder);
     let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .expect("programs/karel")
+        .expect(folder)
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "regus"))
         .collect();
@@ -80,10 +92,14 @@ fn every_program_on_1000_seeds() {
     );
     let mut mains = 0;
     for f in &files {
-        let row = evaluate(f);
+        let name = file_name(f);
+        let task = name.split('.').next().expect("stem").to_string();
+        let row = eval(f, &task, seeds.clone());
         let src = std::fs::read_to_string(f).expect("utf-8");
         let claim = format!(
-            "// measured on seeds 0..1000: success {:.1}%, mean reward {:.3}",
+            "// measured on seeds {}..{}: success {:.1}%, mean reward {:.3}",
+            seeds.start,
+            seeds.end,
             row.success * 100.0,
             row.mean
         );
@@ -106,6 +122,27 @@ fn every_program_on_1000_seeds() {
             row.terminations
         ));
     }
+    (table, mains)
+}
+
+#[test]
+fn every_program_on_1000_seeds() {
+    let (table, mains) = table("programs/karel", 0..1000, |f, task, seeds| {
+        let task = Task::from_name(task).expect("file named after a task");
+        evaluate(f, "karel", seeds, || Karel::new(task))
+    });
+    assert_eq!(mains, Task::ALL.len(), "one main program per task");
+    insta::assert_snapshot!(table);
+}
+
+/// The MiniGrid curriculum's programs on the artifact's evaluation seeds 1-999.
+#[test]
+fn every_minigrid_program_on_seeds_1_to_999() {
+    use regusc::minigrid::Task;
+    let (table, mains) = table("programs/minigrid", 1..1000, |f, task, seeds| {
+        let task = Task::from_name(task).expect("file named after a task");
+        evaluate(f, "minigrid", seeds, || MiniGrid::new(task))
+    });
     assert_eq!(mains, Task::ALL.len(), "one main program per task");
     insta::assert_snapshot!(table);
 }
