@@ -499,3 +499,155 @@ fn synth_writes_a_program_that_runs() {
         2
     );
 }
+
+/// MiniGrid through the binary: a run drawn in the terminal and as SVG, a world file written and
+/// read back, an evaluation as JSON, and the type error of the paper's Sec. 3.
+#[test]
+fn minigrid_run_render_and_svg() {
+    let p = "programs/minigrid/doorKey8x8.regus";
+    let o = regusc(&["run", p, "--env", "minigrid", "--seed", "5", "--render"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.starts_with("initial state:\n################\n"),
+        "{out}"
+    );
+    assert!(out.contains("after step 1 ("), "{out}");
+    assert!(out.contains("carrying a yellow key"), "{out}");
+    assert!(
+        out.trim_end()
+            .ends_with("terminated by goal  (task doorKey8x8, seed 5)"),
+        "{out}"
+    );
+    assert!(!out.contains('\x1b'), "no colour into a pipe");
+    let coloured = stdout(&regusc(&[
+        "--color", "always", "run", p, "--env", "minigrid", "--seed", "5", "--render",
+    ]));
+    assert!(
+        coloured.contains("\x1b[33mLy\x1b[0m"),
+        "a yellow locked door"
+    );
+    let d = scratch("minigrid-svg");
+    let svg = d.join("run.svg");
+    let o = regusc(&[
+        "run",
+        p,
+        "--env",
+        "minigrid",
+        "--seed",
+        "5",
+        "--svg",
+        &svg.display().to_string(),
+        "--animate",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg).expect("svg written");
+    assert!(
+        text.contains("<title>MiniGrid: doorKey8x8</title>") && text.contains("animateTransform")
+    );
+}
+
+#[test]
+fn minigrid_world_files_round_trip_and_eval_json() {
+    let d = scratch("minigrid-world");
+    let w = d.join("lr.world").display().to_string();
+    let o = regusc(&[
+        "world",
+        "--env",
+        "minigrid",
+        "--task",
+        "lockedRoom",
+        "--seed",
+        "12",
+        "--out",
+        &w,
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = std::fs::read_to_string(&w).expect("written");
+    assert!(text.contains("task lockedRoom\nagent "), "{text}");
+    let run = |start: &[&str]| {
+        let mut args = vec![
+            "run",
+            "programs/minigrid/lockedRoom.regus",
+            "--env",
+            "minigrid",
+            "--format",
+            "json",
+        ];
+        args.extend_from_slice(start);
+        json(&regusc(&args))
+    };
+    let (from_seed, from_file) = (run(&["--seed", "12"]), run(&["--world", &w]));
+    for k in ["reward", "steps", "terminated_by", "skills"] {
+        assert_eq!(from_seed[k], from_file[k], "{k}");
+    }
+    assert_eq!(from_seed["terminated_by"], "goal");
+    // The gym id is a task name too; a world of one task does not run as another.
+    let o = regusc(&[
+        "run",
+        "programs/minigrid/lockedRoom.regus",
+        "--env",
+        "minigrid",
+        "--world",
+        &w,
+        "--task",
+        "MiniGrid-DoorKey-8x8-v0",
+    ]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("error[E0417]"), "{}", stderr(&o));
+    let bad = write(
+        &d,
+        "bad.world",
+        "agent 1 1 east\ngrid\n######\n##Kq##\n######\n",
+    );
+    let o = regusc(&[
+        "run",
+        "programs/minigrid/lockedRoom.regus",
+        "--env",
+        "minigrid",
+        "--world",
+        &bad,
+    ]);
+    assert_eq!(code(&o), 1);
+    assert!(
+        stderr(&o).contains("error[E0409]") && stderr(&o).contains(":4:3"),
+        "{}",
+        stderr(&o)
+    );
+    let o = regusc(&[
+        "eval",
+        "programs/minigrid/unlockPickup.regus",
+        "--env",
+        "minigrid",
+        "--seeds",
+        "1..41",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["task"], "unlockPickup");
+    assert_eq!(v["episodes"], 40);
+    assert_eq!(v["success_rate"], 1.0);
+    assert_eq!(v["results"][0]["seed"], 1);
+}
+
+#[test]
+fn minigrid_pickup_door_is_a_type_error() {
+    let d = scratch("minigrid-type");
+    let p = write(&d, "bad.regus", "import minigrid;\npickup(door);\n");
+    let o = regusc(&["check", &p]);
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    assert!(
+        err.contains("error[E0202]") && err.contains("`pickup` expects an object of type `item`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("hint: pass an object of type `item`: `ball`, `box`, `key`"),
+        "{err}"
+    );
+    let o = regusc(&["run", &p, "--env", "minigrid", "--task", "doorKey8x8"]);
+    assert_eq!(code(&o), 1, "a program with an error never runs");
+    assert!(stdout(&o).is_empty());
+}
