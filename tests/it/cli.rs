@@ -651,3 +651,34 @@ fn minigrid_pickup_door_is_a_type_error() {
     assert_eq!(code(&o), 1, "a program with an error never runs");
     assert!(stdout(&o).is_empty());
 }
+
+/// `synth --env minigrid` runs over the domain's whole vocabulary (a tiny budget: it finds nothing
+/// and says so).
+#[test]
+fn minigrid_synth_runs() {
+    let o = regusc(&[
+        "synth",
+        "--env",
+        "minigrid",
+        "--task",
+        "randomCrossing",
+        "--rollouts",
+        "1",
+        "--pops",
+        "20",
+        "--rounds",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["task"], "randomCrossing");
+    assert_eq!(v["found"], false);
+    let program = v["program"].as_str().expect("program text");
+    assert!(
+        program.starts_with("// Synthesized by `regusc synth --env minigrid --task randomCrossing --seed 0`.\n// PARTIAL"),
+        "{program}"
+    );
+    assert!(program.contains("import minigrid;"), "{program}");
+}
