@@ -54,6 +54,7 @@ pub mod fmt;
 pub mod ir;
 pub mod karel;
 pub mod lsp;
+pub mod minigrid;
 pub mod resolve;
 pub mod session;
 pub mod span;

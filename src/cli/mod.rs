@@ -32,6 +32,7 @@ macro_rules! errln {
 
 mod check;
 mod convert;
+mod env;
 mod lsp;
 mod run;
 mod synth;

@@ -1,11 +1,13 @@
 //! `regusc synth`: synthesize a program for a task from its rewards.
 
+use super::env::Env;
+use super::run::{env_name, required_task, EnvName};
 use super::{print_plain, Ctx, Format};
 use crate::diag::Diagnostic;
-use crate::karel::{self, Task, KAREL};
 use crate::session::Session;
 use crate::synth::curve::Curve;
-use crate::synth::{self, Config, Synthesis};
+use crate::synth::{self, Config, Synthesis, Vocabulary};
+use rayon::prelude::*;
 use serde_json::json;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -120,10 +122,22 @@ impl From<StrategyArg> for synth::Strategy {
 }
 
 pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
-    let task = match super::run::env_and_task(ctx, &a.env, &a.task) {
+    match env_name(ctx, &a.env) {
+        Ok(EnvName::Karel) => synth_in::<crate::karel::Karel>(ctx, a),
+        Ok(EnvName::MiniGrid) => synth_in::<crate::minigrid::MiniGrid>(ctx, a),
+        Err(code) => code,
+    }
+}
+
+fn synth_in<D: Env + Sync>(ctx: &Ctx, a: SynthArgs) -> u8
+where
+    D::State: Clone + Send + Sync,
+{
+    let task = match required_task::<D>(ctx, &a.task) {
         Ok(t) => t,
         Err(code) => return code,
     };
+    let info = D::domain_info();
     if a.timeout.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
         print_plain(
             ctx,
@@ -146,11 +160,17 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         );
         return 2;
     }
-    let vocab = karel::synth::vocabulary();
+    // The declarations as the checker sees them.
+    let mut s = Session::with_env(info.name);
+    let id = s.add_source("<synth>", "");
+    let Some(decls) = s.compile(id).program.map(|p| p.declarations) else {
+        return 1;
+    };
+    let vocab = Vocabulary::new(&decls, info);
     let sketch = match &a.sketch {
         None => None,
         Some(path) => {
-            let mut s = Session::with_env("karel");
+            let mut s = Session::with_env(info.name);
             s.options.sketch = true;
             let id = match s.add_path(path) {
                 Ok(id) => id,
@@ -176,7 +196,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
             }
         }
     };
-    let defaults = karel::synth::config(task);
+    let defaults = D::synth_config(task);
     let mut params = defaults.params;
     if let Some(p) = a.pops {
         params.pops = p;
@@ -207,8 +227,28 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
         },
         cancel: Some(interrupt_flag()),
     };
-    let make = karel::synth::environment(task);
-    let validate = karel::synth::validator(task);
+    let make = |seed: u64| {
+        let mut k = D::new(task);
+        k.reset_seed(seed);
+        k
+    };
+    let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
+        let mut s = Session::with_env(info.name);
+        let id = s.add_source("<synthesized>", source);
+        let Some(program) = s.compile(id).program else {
+            return seeds.map(|_| f64::NEG_INFINITY).collect();
+        };
+        seeds
+            .into_par_iter()
+            .map_init(
+                || D::new(task),
+                |k, seed| {
+                    k.reset_seed(seed);
+                    crate::eval::run(&program, k, crate::eval::Limits::default()).reward
+                },
+            )
+            .collect()
+    };
     let show = std::io::stderr().is_terminal() && a.format == Format::Human;
     let mut curve = Curve::default();
     let mut progress = |p: &synth::Progress| {
@@ -225,7 +265,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
             );
         }
     };
-    let mut run = || synth::synthesize(&vocab, &KAREL, &make, &validate, &cfg, &mut progress);
+    let mut run = || synth::synthesize(&vocab, info, &make, &validate, &cfg, &mut progress);
     let result = match a.threads {
         None => run(),
         Some(n) => match rayon::ThreadPoolBuilder::new().num_threads(n).build() {
@@ -236,8 +276,13 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
     if show {
         errln!();
     }
-    let text = program_text(&a, task, &result);
-    let title = format!("regusc synth --task {} --seed {}", task.name(), a.seed);
+    let text = program_text(&a, D::task_name(task), &result);
+    let title = format!(
+        "regusc synth --env {} --task {} --seed {}",
+        info.name,
+        D::task_name(task),
+        a.seed
+    );
     let mut files = Vec::new();
     if let Some(path) = &a.curve {
         let body = if path.extension().is_some_and(|e| e == "json") {
@@ -271,7 +316,7 @@ pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
     match a.format {
         Format::Json => {
             let v = json!({
-                "task": task.name(),
+                "task": D::task_name(task),
                 "found": result.source.is_some(),
                 "program": text,
                 "search_seeds": result.search_seeds,
@@ -329,7 +374,7 @@ fn interrupt_flag() -> Arc<AtomicBool> {
 }
 
 /// The program with a header that says how it was found and how well it does.
-fn program_text(a: &SynthArgs, task: Task, r: &Synthesis) -> String {
+fn program_text(a: &SynthArgs, task: &str, r: &Synthesis) -> String {
     let seeds = r
         .search_seeds
         .iter()
@@ -337,9 +382,8 @@ fn program_text(a: &SynthArgs, task: Task, r: &Synthesis) -> String {
         .collect::<Vec<_>>()
         .join(", ");
     let mut header = vec![format!(
-        "// Synthesized by `regusc synth --env karel --task {} --seed {}`.",
-        task.name(),
-        a.seed
+        "// Synthesized by `regusc synth --env {} --task {task} --seed {}`.",
+        a.env, a.seed
     )];
     let stopped = if r.cancelled {
         " before Ctrl-C"

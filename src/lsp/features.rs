@@ -392,9 +392,16 @@ pub fn symbols(a: &Analysis) -> Vec<lsp::DocumentSymbol> {
                 name.span,
                 None,
             )),
-            Item::Type(name, span) => out.push(symbol(
+            Item::Type {
+                name,
+                supertype,
+                span,
+            } => out.push(symbol(
                 &name.name,
-                Some("type".into()),
+                Some(match supertype {
+                    Some(sup) => format!("type {}: {}", name.name, sup.name),
+                    None => "type".into(),
+                }),
                 lsp::SymbolKind::CLASS,
                 *span,
                 name.span,

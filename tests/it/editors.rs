@@ -16,12 +16,16 @@ fn source_of(fixture: &str) -> String {
         .collect()
 }
 
-/// The search's running time differs from run to run.
+/// The search's running time differs from run to run, and its cost figures change whenever the
+/// search gets cheaper; the program must not.
 fn without_time(text: &str) -> String {
     text.lines()
-        .map(|l| match l.find("environment steps, ") {
-            Some(i) if l.starts_with("// ") => format!("{}environment steps, <time>", &l[..i]),
-            _ => l.to_string(),
+        .map(|l| {
+            if l.starts_with("// ") && l.contains(" rollouts in ") {
+                "// <cost figures>".to_string()
+            } else {
+                l.to_string()
+            }
         })
         .map(|l| format!("{l}\n"))
         .collect()

@@ -124,7 +124,10 @@ fn resuming_from_the_parents_runs_changes_nothing_but_the_cost() {
         let scratch = run_synth(task, &cfg);
         assert_eq!(resumed.source, scratch.source, "{task:?}");
         assert_eq!(resumed.best_source, scratch.best_source, "{task:?}");
-        assert_eq!(resumed.counters.programs, scratch.counters.programs, "{task:?}");
+        assert_eq!(
+            resumed.counters.programs, scratch.counters.programs,
+            "{task:?}"
+        );
         assert_eq!(resumed.search_seeds, scratch.search_seeds, "{task:?}");
         // Runs that pause early keep no checkpoint (cleanHouse's mostly do); seeder's long runs
         // save most of their steps.
