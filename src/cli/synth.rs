@@ -60,6 +60,10 @@ pub struct SynthArgs {
     /// (the paper's UCT).
     #[arg(long, value_enum, default_value_t = UctArg::Best)]
     pub uct: UctArg,
+    /// Also close a loop body where the loop has not moved the agent and would end (the artifact
+    /// never closes such a body, so `while (not leftIsClear()) { turnRight(); }` cannot be found).
+    #[arg(long)]
+    pub close_exiting_loops: bool,
     /// Run every candidate from the start, as the artifact does, instead of going on from where
     /// its parent's runs paused (the same programs, more environment steps; for measurements).
     #[arg(long)]
@@ -206,6 +210,7 @@ where
         params.lambda = l;
     }
     params.resume = !a.no_resume;
+    params.close_exiting_loops |= a.close_exiting_loops;
     let cfg = Config {
         strategy: a.strategy.into(),
         seed: a.seed,

@@ -49,6 +49,10 @@ pub struct Params {
     pub lazy_branches: bool,
     /// Which control structures a hole may also become, for the enumerative ablations.
     pub structures: Structures,
+    /// A loop body's hole may also close where the loop has not moved the agent and its condition
+    /// no longer holds (the artifact closes bodies only once the agent has moved, so a body of
+    /// turns, like `while (not leftIsClear()) { turnRight(); }`, could never end).
+    pub close_exiting_loops: bool,
     /// Children go on from where their parent's runs paused instead of running from the start
     /// (the same search, fewer environment steps).
     pub resume: bool,
@@ -78,6 +82,7 @@ impl Default for Params {
             pops_multi_loop: 500,
             lazy_branches: true,
             resume: true,
+            close_exiting_loops: false,
             structures: Structures::None,
             reward_guided: true,
             max_structures: 3,
@@ -397,6 +402,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                         path,
                         kind: HoleKind::Block,
                         closes_loop: true,
+                        ..
                     } = &stop
                     {
                         // The loop body is done: the loop has moved the agent on and would go on.
@@ -570,8 +576,13 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     /// The children of a popped candidate.
     fn expand(&mut self, c: &Cand<D>, rng: &mut ChaCha8Rng) -> Vec<(Vec<Stmt>, usize)> {
         match &c.stop {
-            Stop::Hole { path, kind, .. } => self
-                .fill(&c.prog, path, *kind, rng)
+            Stop::Hole {
+                path,
+                kind,
+                exits_loop,
+                ..
+            } => self
+                .fill(&c.prog, path, *kind, *exits_loop, rng)
                 .into_iter()
                 .map(|p| (p, c.search))
                 .collect(),
@@ -607,6 +618,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         prog: &[Stmt],
         path: &Path,
         kind: HoleKind,
+        exits_loop: bool,
         rng: &mut ChaCha8Rng,
     ) -> Vec<Vec<Stmt>> {
         let mut base = prog.to_vec();
@@ -639,8 +651,11 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                 out.push(child);
             }
         }
+        let ends_exiting_loop = self.params.close_exiting_loops && exits_loop && !after_loop;
         if kind == HoleKind::Block
-            && (after_loop || (ends_branch && self.params.structures != Structures::None))
+            && (after_loop
+                || ends_exiting_loop
+                || (ends_branch && self.params.structures != Structures::None))
         {
             let mut child = prog.to_vec();
             if let Some((block, i)) = prog::block_at(&mut child, path) {

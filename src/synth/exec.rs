@@ -12,10 +12,14 @@ use crate::ir::{Args, MAX_ARGS};
 pub enum Stop {
     /// A hole was reached. `closes_loop`: the innermost enclosing loop has moved the agent off the
     /// cell where it started and its condition still holds (the artifact's loop-closing rule).
+    /// `exits_loop`: the innermost enclosing loop has not moved the agent, and its condition no
+    /// longer holds (the loop would end if its body ended here) — a body the artifact's rule can
+    /// never close.
     Hole {
         path: Path,
         kind: HoleKind,
         closes_loop: bool,
+        exits_loop: bool,
     },
     /// A skill call met a state its precondition does not admit (`state`: a bit per instance).
     Breakpoint { path: Path, state: u64 },
@@ -486,10 +490,14 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                 let closes_loop = self.loops.last().is_some_and(|&(cond, start)| {
                     self.domain.agent_position() != start && self.table.lit(self.domain, cond)
                 });
+                let exits_loop = self.loops.last().is_some_and(|&(cond, start)| {
+                    self.domain.agent_position() == start && !self.table.lit(self.domain, cond)
+                });
                 Flow::Stop(Stop::Hole {
                     path: path.clone(),
                     kind: *kind,
                     closes_loop,
+                    exits_loop,
                 })
             }
         }

@@ -204,6 +204,43 @@ fn completing_the_papers_clean_house_sketch_gives_fig_5b() {
     assert_eq!(r.validation.expect("validated").success_rate, 1.0);
 }
 
+#[test]
+fn closing_loops_that_would_end_completes_the_general_seeder_sketch() {
+    // The artifact's seeder program fails every start with a wall on the left; a first loop that
+    // turns until the left is clear fixes that, but the artifact's loop-closing rule never ends a
+    // body that does not move the agent.
+    let mut s = Session::with_env("karel");
+    s.options.sketch = true;
+    let id = s.add_source(
+        "sketch.regus",
+        "while (not leftIsClear()) {\n    ??\n}\nwhile (leftIsClear()) {\n    ??\n}\n",
+    );
+    let ir = s.compile(id).program.expect("a sketch");
+    let vocab = Vocabulary::new(&ir.declarations, &KAREL);
+    let sketch = synth::sketch_from_ir(&ir.body, &vocab).expect("loops and holes");
+    let mut cfg = regusc::karel::synth::config(Task::Seeder);
+    cfg.sketch = Some(sketch);
+    cfg.holdout = 300;
+    // The command line's validation (the annotations are not checked on held-out seeds).
+    let make = regusc::karel::synth::environment(Task::Seeder);
+    let validate = regusc::karel::synth::validator(Task::Seeder);
+    let run = |cfg: &Config| synth::synthesize(&vocab, &KAREL, &make, &validate, cfg, &mut |_| {});
+    let faithful = run(&cfg);
+    assert!(faithful.source.is_none(), "{:?}", faithful.source);
+    cfg.params.close_exiting_loops = true;
+    let r = run(&cfg);
+    let source = r.source.expect("completed");
+    assert!(
+        plain(&source).starts_with("import karel;\n\nwhile (not leftIsClear()) {\n    turn"),
+        "{source}"
+    );
+    assert_eq!(
+        r.validation.expect("validated").success_rate,
+        1.0,
+        "{source}"
+    );
+}
+
 /// `synth::exec` (the synthesizer's runs) and `eval` (the interpreter) agree: on every library program
 /// the synthesizer can express, the same reward, fuel and stop on 50 seeds.
 #[test]
