@@ -55,6 +55,9 @@ struct Args {
     budget: f64,
     tasks: Vec<Task>,
     strategies: Vec<(&'static str, Strategy)>,
+    /// Run one cell and print its row (the benchmark runs each cell in a process of its own, so
+    /// that no cell pays for the memory an earlier one left behind).
+    cell: bool,
 }
 
 fn args() -> Args {
@@ -63,6 +66,7 @@ fn args() -> Args {
         budget: 60.0,
         tasks: Task::ALL.to_vec(),
         strategies: STRATEGIES.to_vec(),
+        cell: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -81,15 +85,60 @@ fn args() -> Args {
                     .filter(|(n, _)| names.split(',').any(|x| x == *n))
                     .collect();
             }
+            "--cell" => a.cell = true,
             _ => {} // `cargo bench` passes `--bench`.
         }
     }
     a
 }
 
+/// One cell of the table: a row.
+fn cell(task: Task, name: &str, strategy: Strategy, budget: f64) -> String {
+    let vocab = karel::synth::vocabulary();
+    let make = karel::synth::environment(task);
+    let validate = karel::synth::validator(task);
+    let mut cfg = karel::synth::config(task);
+    cfg.strategy = strategy;
+    cfg.timeout = Some(Duration::from_secs_f64(budget));
+    if strategy != Strategy::Regus {
+        cfg.rounds = 1;
+    }
+    let r = synth::synthesize(&vocab, &karel::KAREL, &make, &validate, &cfg, &mut |_| {});
+    let rate = r.validation.as_ref().map(|v| v.success_rate);
+    let held = rate.map_or("–".to_string(), |s| format!("{:.1}%", s * 100.0));
+    let found = match (&r.source, rate, r.timed_out) {
+        (Some(_), Some(s), _) if s >= 1.0 => "yes",
+        (Some(_), _, _) => "not general",
+        (None, _, true) => "timeout",
+        (None, _, false) => "budget",
+    };
+    let seconds = if found == "yes" {
+        format!("{:.3}", r.elapsed.as_secs_f64())
+    } else {
+        format!("> {:.0}", r.elapsed.as_secs_f64())
+    };
+    format!(
+        "| {} | {name} | {found} | {seconds} | {} | {} | {} | {} | {held} | {} |",
+        task.name(),
+        r.rounds,
+        r.rollouts,
+        r.counters.programs,
+        r.counters.env_steps,
+        reference(task, strategy)
+    )
+}
+
 fn main() {
     let a = args();
-    let vocab = karel::synth::vocabulary();
+    if a.cell {
+        for &task in &a.tasks {
+            for &(name, strategy) in &a.strategies {
+                println!("{}", cell(task, name, strategy, a.budget));
+            }
+        }
+        return;
+    }
+    let exe = std::env::current_exe().expect("the benchmark's own path");
     let started = Instant::now();
     let mut table = String::new();
     let _ = writeln!(
@@ -98,38 +147,17 @@ fn main() {
     );
     let _ = writeln!(table, "|---|---|---|---:|---:|---:|---:|---:|---:|---|");
     for &task in &a.tasks {
-        for &(name, strategy) in &a.strategies {
-            let make = karel::synth::environment(task);
-            let validate = karel::synth::validator(task);
-            let mut cfg = karel::synth::config(task);
-            cfg.strategy = strategy;
-            cfg.timeout = Some(Duration::from_secs_f64(a.budget));
-            if strategy != Strategy::Regus {
-                cfg.rounds = 1;
-            }
-            let r = synth::synthesize(&vocab, &karel::KAREL, &make, &validate, &cfg, &mut |_| {});
-            let held = r.validation.as_ref().map_or("–".to_string(), |v| {
-                format!("{:.1}%", v.success_rate * 100.0)
-            });
-            let found = match (&r.source, r.timed_out) {
-                (Some(_), _) => "yes",
-                (None, true) => "timeout",
-                (None, false) => "budget",
+        for &(name, _) in &a.strategies {
+            let out = std::process::Command::new(&exe)
+                .args(["--cell", "--tasks", task.name(), "--strategies", name])
+                .args(["--budget", &a.budget.to_string()])
+                .output();
+            let row = match out {
+                Ok(o) if o.status.success() => {
+                    String::from_utf8_lossy(&o.stdout).trim().to_string()
+                }
+                _ => format!("| {} | {name} | crashed | | | | | | | |", task.name()),
             };
-            let seconds = if r.source.is_some() {
-                format!("{:.3}", r.elapsed.as_secs_f64())
-            } else {
-                format!("> {:.0}", r.elapsed.as_secs_f64())
-            };
-            let row = format!(
-                "| {} | {name} | {found} | {seconds} | {} | {} | {} | {} | {held} | {} |",
-                task.name(),
-                r.rounds,
-                r.rollouts,
-                r.counters.programs,
-                r.counters.env_steps,
-                reference(task, strategy)
-            );
             println!("{row}");
             let _ = writeln!(table, "{row}");
         }
@@ -140,9 +168,11 @@ fn main() {
          Written by `cargo bench --bench synth -- --budget {}` (release build, search seed 0, {threads} \
          threads, {:.0} s in all). Each cell has a budget of {} s. ReGuS runs the command line's \
          defaults, with rounds of held-out validation (1000 seeds); the ablations search once. \
-         `seconds` is the time to a program of reward 1 on the search seeds (for ReGuS: to the last \
-         round's); `held-out success` is that program's on seeds 100000..101000 (leaving out any \
-         that joined the search seeds). The last column is the paper's Table 1 (Python, the \
+         Each cell runs in a process of its own. `found` is `yes` for a program of reward 1 on the \
+         search seeds that also succeeds on every held-out seed (100000..101000, leaving out any \
+         that joined the search seeds), `not general` when it fails some, `timeout`/`budget` when \
+         none was found; `seconds` is the time to it (`>` the time spent otherwise); `held-out \
+         success` is the kept program's. The last column is the paper's Table 1 (Python, the \
          authors' machine) and the artifact rebuilt on a 2-core machine like ours; not measured here.\n\n{table}",
         a.budget,
         started.elapsed().as_secs_f64(),

@@ -32,6 +32,7 @@ macro_rules! errln {
 
 mod check;
 mod convert;
+mod curriculum;
 mod env;
 mod lsp;
 mod run;
@@ -81,6 +82,8 @@ pub enum Command {
     Eval(run::EvalArgs),
     /// Synthesize a program for a task from its rewards alone.
     Synth(synth::SynthArgs),
+    /// Synthesize a curriculum of tasks in order, each solution a library skill for the next ones.
+    Curriculum(curriculum::CurriculumArgs),
     /// Write a task's seeded initial state as a world file.
     World(world::WorldArgs),
     /// Convert a program between ReGuS and the LEAPS Karel DSL token format.
@@ -132,6 +135,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::run(&ctx, a),
         Command::Eval(a) => run::eval(&ctx, a),
         Command::Synth(a) => synth::synth(&ctx, a),
+        Command::Curriculum(a) => curriculum::curriculum(&ctx, a),
         Command::World(a) => world::world(&ctx, a),
         Command::Convert(a) => convert::convert(&ctx, a),
         Command::Lsp(a) => lsp::lsp(&ctx, a),

@@ -418,7 +418,7 @@ fn fmt_reward(r: f64) -> String {
     }
 }
 
-fn parse_seeds(text: &str) -> Option<std::ops::Range<u64>> {
+pub(super) fn parse_seeds(text: &str) -> Option<std::ops::Range<u64>> {
     let (a, b) = text.split_once("..")?;
     let a: u64 = a.trim().parse().ok()?;
     let b: u64 = b.trim().parse().ok()?;

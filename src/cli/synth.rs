@@ -231,6 +231,7 @@ where
             UctArg::Mean => synth::mcts::UctValue::Mean,
         },
         cancel: Some(interrupt_flag()),
+        imports: Vec::new(),
     };
     let make = |seed: u64| {
         let mut k = D::new(task);

@@ -454,10 +454,25 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                     }
                     state
                 };
-                let mut buf = [0 as Id; MAX_ARGS];
-                let r = self.domain.skill(a.skill, a.args.resolve(&[], &mut buf));
+                let r = match &a.call {
+                    None => {
+                        let mut buf = [0 as Id; MAX_ARGS];
+                        self.skills += 1;
+                        self.domain.skill(a.skill, a.args.resolve(&[], &mut buf))
+                    }
+                    Some(callee) => {
+                        // The interpreter's reward starts at the episode's initial reward.
+                        let base = self.domain.initial_reward();
+                        let o = crate::eval::run(
+                            &callee.0,
+                            self.domain,
+                            crate::eval::Limits::default(),
+                        );
+                        self.skills += o.skills;
+                        o.reward - base
+                    }
+                };
                 self.reward += r;
-                self.skills += 1;
                 if self.mode != Mode::Forced {
                     let after = self.table.state(self.domain);
                     rules::action_hoare(pre, post, before, after, self.table.instances.len());

@@ -4,6 +4,7 @@
 pub mod complete;
 pub mod curve;
 pub mod exec;
+pub mod lift;
 pub mod mcts;
 pub mod prog;
 pub mod rules;
@@ -72,6 +73,8 @@ pub struct Config {
     pub uct: UctValue,
     /// Raised by another thread (Ctrl-C) to stop the search; the best program so far is returned.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Library modules the program imports (curriculum skills offered as actions).
+    pub imports: Vec<String>,
 }
 
 impl Config {
@@ -99,6 +102,7 @@ impl Default for Config {
             cp: 0.2,
             uct: UctValue::Best,
             cancel: None,
+            imports: Vec::new(),
         }
     }
 }
@@ -155,6 +159,7 @@ pub struct Vocabulary {
     pub instance_names: Vec<String>,
     pub actions: Vec<Action>,
     pub inverse: Vec<(u16, u16)>,
+    inverse_names: &'static [(&'static str, &'static str)],
 }
 
 impl Vocabulary {
@@ -179,24 +184,77 @@ impl Vocabulary {
                 args: Args::new(&a),
                 text,
                 name,
+                call: None,
             });
         }
-        let mut inverse = Vec::new();
-        for (x, y) in info.inverse_skills {
-            for (i, a) in actions.iter().enumerate() {
-                for (j, b) in actions.iter().enumerate() {
-                    if a.name == *x && b.name == *y {
-                        inverse.push((i as u16, j as u16));
+        let mut v = Vocabulary {
+            instances,
+            instance_names,
+            actions,
+            inverse: Vec::new(),
+            inverse_names: info.inverse_skills,
+        };
+        v.index_inverses();
+        v
+    }
+
+    fn index_inverses(&mut self) {
+        self.inverse.clear();
+        for (x, y) in self.inverse_names {
+            for (i, a) in self.actions.iter().enumerate() {
+                for (j, b) in self.actions.iter().enumerate() {
+                    if a.name == *x && b.name == *y && a.call.is_none() && b.call.is_none() {
+                        self.inverse.push((i as u16, j as u16));
                     }
                 }
             }
         }
-        Vocabulary {
-            instances,
-            instance_names,
-            actions,
-            inverse,
+    }
+
+    /// Keep only the predicate instances and actions named (as written: `present(goal)`,
+    /// `turnLeft()`); `Err` names one that is not in the vocabulary.
+    pub fn restrict(
+        &self,
+        predicates: &[String],
+        actions: &[String],
+    ) -> Result<Vocabulary, String> {
+        let mut v = Vocabulary {
+            instances: Vec::new(),
+            instance_names: Vec::new(),
+            actions: Vec::new(),
+            inverse: Vec::new(),
+            inverse_names: self.inverse_names,
+        };
+        for p in predicates {
+            let i = self
+                .instance_names
+                .iter()
+                .position(|n| n == p)
+                .ok_or_else(|| format!("no predicate instance `{p}`"))?;
+            v.instances.push(self.instances[i]);
+            v.instance_names.push(p.clone());
         }
+        for a in actions {
+            let action = self
+                .actions
+                .iter()
+                .find(|x| x.text == *a)
+                .ok_or_else(|| format!("no action `{a}`"))?;
+            v.actions.push(action.clone());
+        }
+        v.index_inverses();
+        Ok(v)
+    }
+
+    /// Offer a library procedure call as one more action (`text`: `get(key)`).
+    pub fn add_call(&mut self, text: String, name: String, program: crate::ir::Program) {
+        self.actions.push(Action {
+            skill: 0,
+            args: Args::default(),
+            text,
+            name,
+            call: Some(prog::Callee(std::sync::Arc::new(program))),
+        });
     }
 
     pub fn literals(&self) -> Vec<Lit> {
@@ -295,13 +353,13 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
                 result.search_reward = best;
                 if let Some(mut p) = best_program {
                     prog::strip_holes(&mut p);
-                    result.best_source = Some(render(&names, &p, info, false));
+                    result.best_source = Some(render(&names, &p, info, &cfg.imports, false));
                 }
             }
             break;
         };
         prog::strip_holes(&mut program);
-        let source = render(&names, &program, info, true);
+        let source = render(&names, &program, info, &cfg.imports, true);
         let validation = validation(
             validate(&source, cfg.holdout_range()),
             cfg,
@@ -483,10 +541,22 @@ fn search<D: Domain + Clone + Send + Sync>(
     (None, best, best_program, rollouts)
 }
 
-/// A program as canonical ReGuS: a header, the domain import, the statements (annotated on request).
-fn render(names: &Names<'_>, program: &[Stmt], info: &DomainInfo, annotate: bool) -> String {
+/// A program as canonical ReGuS: the domain import, the library imports, the statements (annotated
+/// on request).
+fn render(
+    names: &Names<'_>,
+    program: &[Stmt],
+    info: &DomainInfo,
+    imports: &[String],
+    annotate: bool,
+) -> String {
     let body = names.source(program, annotate);
-    let text = format!("import {};\n\n{body}", info.name);
+    let mut text = format!("import {};\n", info.name);
+    for i in imports {
+        text.push_str(&format!("import {i};\n"));
+    }
+    text.push('\n');
+    text.push_str(&body);
     crate::fmt::format_source(&text).unwrap_or(text)
 }
 
@@ -522,7 +592,7 @@ pub fn sketch_from_ir(
                 let action = vocab
                     .actions
                     .iter()
-                    .position(|a| a.skill == *id && a.args == *args)
+                    .position(|a| a.call.is_none() && a.skill == *id && a.args == *args)
                     .ok_or(*span)?;
                 out.push(Stmt::Act {
                     action: action as u16,

@@ -126,15 +126,36 @@ pub enum Stmt {
     Hole(HoleKind),
 }
 
-/// One application of a skill to objects: what `Act::action` indexes.
+/// One application of a skill to objects, or a call of a library procedure (a curriculum skill):
+/// what `Act::action` indexes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Action {
     pub skill: Id,
     pub args: Args,
-    /// As written in ReGuS: `pickUp(marker)`.
+    /// As written in ReGuS: `pickUp(marker)`, `get(key)`.
     pub text: String,
-    /// The skill's name, for the "do not undo the previous action" rule.
+    /// The skill's or procedure's name, for the "do not undo the previous action" rule.
     pub name: String,
+    /// For a procedure call: the compiled call, run by the interpreter as one action.
+    pub call: Option<Callee>,
+}
+
+/// A compiled call of a library procedure (`get(key);` with its module imported), which the
+/// synthesizer runs as one action: with the caller's fuel, without condition checks inside, and a
+/// `return` in it ends the call only.
+#[derive(Clone)]
+pub struct Callee(pub std::sync::Arc<crate::ir::Program>);
+
+impl PartialEq for Callee {
+    fn eq(&self, other: &Callee) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+impl std::fmt::Debug for Callee {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Callee(..)")
+    }
 }
 
 /// The number of skill calls (the structural cost; control structures cost nothing).

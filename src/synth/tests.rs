@@ -268,3 +268,79 @@ fn pre_and_postconditions_join_to_the_literals_both_agree_on() {
     rules::action_hoare(&mut pre, &mut post, 0b0011, 0b0001, n);
     assert_eq!((pre, post), (j, Abs::of_state(0b0001, n)));
 }
+
+#[test]
+fn a_vocabulary_restricted_to_the_tasks_names() {
+    let v = vocab();
+    let r = v
+        .restrict(
+            &["frontIsClear()".to_string(), "present(marker)".to_string()],
+            &[
+                "move()".to_string(),
+                "turnLeft()".to_string(),
+                "turnRight()".to_string(),
+            ],
+        )
+        .expect("all known");
+    assert_eq!(r.instance_names, vec!["frontIsClear()", "present(marker)"]);
+    assert_eq!(r.actions.len(), 3);
+    // turnLeft and turnRight undo each other (the completer reads a pair both ways), at their new
+    // indices.
+    assert!(
+        r.inverse.contains(&(1, 2)) || r.inverse.contains(&(2, 1)),
+        "{:?}",
+        r.inverse
+    );
+    assert_eq!(
+        v.restrict(&["frontIsClaer()".to_string()], &[]).err(),
+        Some("no predicate instance `frontIsClaer()`".to_string())
+    );
+    assert!(v.restrict(&[], &["jump()".to_string()]).is_err());
+}
+
+#[test]
+fn a_library_procedure_runs_as_one_action() {
+    let mut v = vocab();
+    let mut s = Session::with_env("karel");
+    let id = s.add_source(
+        "<call>",
+        "import karel;\nimport karel.moves;\nturnAround();\n",
+    );
+    let program = s.compile(id).program.expect("compiles");
+    v.add_call(
+        "turnAround()".to_string(),
+        "turnAround".to_string(),
+        program,
+    );
+    let call = (v.actions.len() - 1) as u16;
+    let table = Table {
+        instances: &v.instances,
+        actions: &v.actions,
+    };
+    // In the room's corner facing east, a wall on the right: after turning around, the wall is on
+    // the left, and the call took two skills of the caller's fuel.
+    let mut p = vec![act(call), Stmt::Hole(HoleKind::Block)];
+    let mut k = room();
+    let r = exec::run(&mut p, &mut k, &table, Mode::Infer);
+    assert_eq!(r.skills, 2);
+    assert_eq!(k.steps(), 2);
+    assert!(!k.predicate(
+        crate::karel::KAREL
+            .predicate_id("leftIsClear")
+            .expect("a predicate"),
+        &[]
+    ));
+    // Its conditions are inferred like a skill's.
+    let Stmt::Act { pre, post, .. } = &p[0] else {
+        panic!("not a call")
+    };
+    assert_eq!(
+        v.names().abs(*pre),
+        "frontIsClear() and leftIsClear() and not rightIsClear() and not present(marker)"
+    );
+    assert_eq!(
+        v.names().abs(*post),
+        "not frontIsClear() and not leftIsClear() and rightIsClear() and not present(marker)"
+    );
+    assert_eq!(source(&v, &p, false), "turnAround();\n??\n");
+}

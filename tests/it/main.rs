@@ -7,6 +7,7 @@
 mod artifact;
 mod cli;
 mod convert;
+mod curriculum;
 mod editors;
 mod fixtures;
 mod library;

@@ -1,0 +1,488 @@
+//! `regusc curriculum FILE`: curriculum synthesis (paper Sec. 4.5). The tasks of a curriculum are
+//! synthesized in order; each solution is lifted to a procedure over a typed parameter and written
+//! as a library module, and later tasks are offered those procedures as actions (each with the
+//! objects the description names). A rerun goes on from the programs already written.
+
+use super::env::Env;
+use super::run::{env_name, EnvName};
+use super::{print_plain, Ctx, Format};
+use crate::diag::Diagnostic;
+use crate::session::Session;
+use crate::synth::{self, lift, Vocabulary};
+use rayon::prelude::*;
+use serde::Deserialize;
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+#[derive(clap::Args, Debug)]
+pub struct CurriculumArgs {
+    /// The curriculum description (JSON: the domain, the tasks in order, each task's vocabulary,
+    /// the earlier skills it may call, and how its solution is lifted).
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Where the programs (`<task>.regus`) and library modules (`lib/<skill>.regus`) are written
+    /// (default: the description's folder).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// The ablation: no task may call the skills of earlier ones.
+    #[arg(long)]
+    pub no_curriculum: bool,
+    /// Synthesize every task again, also where a program is already written.
+    #[arg(long)]
+    pub fresh: bool,
+    /// Go on past a task whose program solves the search seeds but not every evaluation seed:
+    /// write it (its header says how well it does) and lift it like the others.
+    #[arg(long)]
+    pub keep_going: bool,
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct Curriculum {
+    env: String,
+    /// The seeds every solution is accepted on, `A..B` (the artifact: 1..1000).
+    #[serde(default = "default_eval_seeds")]
+    eval_seeds: String,
+    tasks: Vec<Step>,
+}
+
+fn default_eval_seeds() -> String {
+    "1..1000".to_string()
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct Step {
+    task: String,
+    /// The predicate instances of the task's conditions and abstract states (`present(goal)`).
+    predicates: Vec<String>,
+    /// The skill applications the completer may use (`move()`, `pickup(key)`).
+    actions: Vec<String>,
+    /// Calls of earlier tasks' skills offered as actions (`crossingGet(goal)`).
+    #[serde(default)]
+    uses: Vec<String>,
+    /// How the solution becomes a skill for later tasks.
+    lift: Option<LiftSpec>,
+    /// A sketch to complete instead of searching for one (the artifact starts some tasks so).
+    sketch: Option<String>,
+    /// Start from an earlier task's program: the completer extends it with conditionals where it
+    /// meets states it has not seen (the artifact starts lockedRoom and doorKey so).
+    start: Option<String>,
+    /// Wall-clock budget in seconds (default 120).
+    timeout: Option<f64>,
+    seed: Option<u64>,
+    seeds: Option<usize>,
+    rollouts: Option<usize>,
+    pops: Option<usize>,
+    lambda: Option<f64>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct LiftSpec {
+    name: String,
+    object: String,
+    #[serde(default = "default_param")]
+    param: String,
+    #[serde(rename = "type")]
+    ty: String,
+}
+
+fn default_param() -> String {
+    "o".to_string()
+}
+
+/// One task's outcome, for the table.
+struct Row {
+    task: String,
+    status: &'static str,
+    seconds: f64,
+    rollouts: usize,
+    programs: u64,
+    env_steps: u64,
+    success: Option<f64>,
+}
+
+pub fn curriculum(ctx: &Ctx, a: CurriculumArgs) -> u8 {
+    let text = match std::fs::read_to_string(&a.file) {
+        Ok(t) => t,
+        Err(e) => {
+            print_plain(
+                ctx,
+                &Diagnostic::error("E0501", format!("cannot read `{}`: {e}", a.file.display())),
+            );
+            return 1;
+        }
+    };
+    let c: Curriculum = match serde_json::from_str(&text) {
+        Ok(c) => c,
+        Err(e) => {
+            print_plain(
+                ctx,
+                &Diagnostic::error(
+                    "E0511",
+                    format!("`{}` is not a curriculum: {e}", a.file.display()),
+                )
+                .with_hint("see programs/minigrid/curriculum.json for the fields"),
+            );
+            return 2;
+        }
+    };
+    match env_name(ctx, &c.env) {
+        Ok(EnvName::Karel) => run_curriculum::<crate::karel::Karel>(ctx, &a, &c),
+        Ok(EnvName::MiniGrid) => run_curriculum::<crate::minigrid::MiniGrid>(ctx, &a, &c),
+        Err(code) => code,
+    }
+}
+
+fn bad(ctx: &Ctx, msg: String, hint: &str) -> u8 {
+    print_plain(ctx, &Diagnostic::error("E0511", msg).with_hint(hint));
+    2
+}
+
+fn run_curriculum<D: Env + Sync>(ctx: &Ctx, a: &CurriculumArgs, c: &Curriculum) -> u8
+where
+    D::State: Clone + Send + Sync,
+{
+    let Some(eval) = super::run::parse_seeds(&c.eval_seeds) else {
+        return bad(
+            ctx,
+            format!("bad eval_seeds `{}`", c.eval_seeds),
+            "write a half-open range such as `1..1000`",
+        );
+    };
+    let out = a.out.clone().unwrap_or_else(|| {
+        a.file
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."))
+    });
+    if let Err(e) = std::fs::create_dir_all(out.join("lib")) {
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", out.display())),
+        );
+        return 1;
+    }
+    let info = D::domain_info();
+    let session = || {
+        let mut s = Session::with_env(info.name);
+        s.loader.lib_dirs = vec![out.clone()];
+        s
+    };
+    let full = {
+        let mut s = session();
+        let id = s.add_source("<curriculum>", "");
+        match s.compile(id).program {
+            Some(p) => Vocabulary::new(&p.declarations, info),
+            None => return 1,
+        }
+    };
+    // The skills lifted so far: procedure name → module path.
+    let mut skills: Vec<(String, String)> = Vec::new();
+    let mut rows = Vec::new();
+    let started = Instant::now();
+    let mut failed = false;
+    for step in &c.tasks {
+        let Some(task) = D::task_from_name(&step.task) else {
+            return bad(
+                ctx,
+                format!("unknown task `{}`", step.task),
+                &format!(
+                    "the tasks of {}: {}",
+                    info.name,
+                    D::tasks()
+                        .into_iter()
+                        .map(D::task_name)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            );
+        };
+        let name = D::task_name(task);
+        let program_path = out.join(format!("{name}.regus"));
+        let record = |skills: &mut Vec<(String, String)>| {
+            if let Some(l) = &step.lift {
+                skills.push((l.name.clone(), format!("lib.{}", l.name)));
+            }
+        };
+        let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
+            let mut s = session();
+            let id = s.add_source("<synthesized>", source);
+            let Some(program) = s.compile(id).program else {
+                return seeds.map(|_| f64::NEG_INFINITY).collect();
+            };
+            seeds
+                .into_par_iter()
+                .map_init(
+                    || D::new(task),
+                    |k, seed| {
+                        k.reset_seed(seed);
+                        crate::eval::run(&program, k, crate::eval::Limits::default()).reward
+                    },
+                )
+                .collect()
+        };
+        let lifted_ok = step
+            .lift
+            .as_ref()
+            .is_none_or(|l| out.join("lib").join(format!("{}.regus", l.name)).exists());
+        if !a.fresh && program_path.exists() && lifted_ok {
+            // Written by an earlier run: go on from it.
+            let source = std::fs::read_to_string(&program_path).unwrap_or_default();
+            let rewards = validate(&source, eval.clone());
+            let ok = rewards.iter().filter(|r| **r >= 1.0 - 1e-9).count();
+            rows.push(Row {
+                task: name.to_string(),
+                status: "resumed",
+                seconds: 0.0,
+                rollouts: 0,
+                programs: 0,
+                env_steps: 0,
+                success: Some(ok as f64 / rewards.len().max(1) as f64),
+            });
+            record(&mut skills);
+            continue;
+        }
+        // The task's vocabulary, and the earlier skills it may call.
+        let mut vocab = match full.restrict(&step.predicates, &step.actions) {
+            Ok(v) => v,
+            Err(e) => {
+                return bad(
+                    ctx,
+                    format!("{name}: {e}"),
+                    "write predicates and actions as in ReGuS, e.g. `present(goal)`, `move()`",
+                )
+            }
+        };
+        let mut imports = Vec::new();
+        if !a.no_curriculum {
+            for call in &step.uses {
+                let callee = call.split('(').next().unwrap_or("").trim().to_string();
+                let Some((_, module)) = skills.iter().find(|(n, _)| *n == callee) else {
+                    return bad(
+                        ctx,
+                        format!("{name}: `{call}` is no skill of an earlier task"),
+                        "`uses` names calls of skills that earlier tasks `lift`",
+                    );
+                };
+                let mut s = session();
+                let src = format!("import {};\nimport {module};\n{call};\n", info.name);
+                let id = s.add_source("<call>", src);
+                let compiled = s.compile(id);
+                let Some(program) = compiled.program else {
+                    err!("{}", s.render(&compiled.diagnostics, ctx.color));
+                    return 1;
+                };
+                vocab.add_call(call.clone(), callee.clone(), program);
+                if !imports.contains(module) {
+                    imports.push(module.clone());
+                }
+            }
+        }
+        let start_text = match &step.start {
+            None => None,
+            Some(t) => {
+                let path = out.join(format!("{t}.regus"));
+                match std::fs::read_to_string(&path) {
+                    Ok(text) => Some(text),
+                    Err(_) => {
+                        return bad(
+                            ctx,
+                            format!("{name}: no program of `{t}` to start from"),
+                            "`start` names an earlier task of the curriculum",
+                        )
+                    }
+                }
+            }
+        };
+        let sketch = match start_text.as_ref().or(step.sketch.as_ref()) {
+            None => None,
+            Some(text) => {
+                let mut s = session();
+                s.options.sketch = true;
+                let text = if text.contains(&format!("import {};", info.name)) {
+                    text.clone()
+                } else {
+                    format!("import {};\n{text}", info.name)
+                };
+                let id = s.add_source("<sketch>", text);
+                let compiled = s.compile(id);
+                let Some(p) = compiled.program else {
+                    err!("{}", s.render(&compiled.diagnostics, ctx.color));
+                    return 1;
+                };
+                match synth::sketch_from_ir(&p.body, &vocab) {
+                    Ok(sk) => Some(sk),
+                    Err(_) => {
+                        return bad(
+                            ctx,
+                            format!("{name}: the synthesizer cannot complete this sketch"),
+                            "sketches are loops and branches on one literal of the task's predicates, its actions and `??`",
+                        )
+                    }
+                }
+            }
+        };
+        let mut cfg = D::synth_config(task);
+        cfg.seed = step.seed.unwrap_or(0);
+        if let Some(n) = step.seeds {
+            cfg.seeds = n;
+        }
+        if let Some(r) = step.rollouts {
+            cfg.rollouts = r;
+        }
+        if let Some(p) = step.pops {
+            cfg.params.pops = p;
+            cfg.params.pops_multi_loop = p;
+        }
+        if let Some(l) = step.lambda {
+            cfg.params.lambda = l;
+        }
+        cfg.timeout = Some(Duration::from_secs_f64(step.timeout.unwrap_or(120.0)));
+        cfg.holdout_start = eval.start;
+        cfg.holdout = eval.end.saturating_sub(eval.start);
+        cfg.sketch = sketch;
+        cfg.imports = imports;
+        let make = |seed: u64| {
+            let mut k = D::new(task);
+            k.reset_seed(seed);
+            k
+        };
+        if a.format == Format::Human {
+            errln!("{name}: synthesizing ...");
+        }
+        let r = synth::synthesize(&vocab, info, &make, &validate, &cfg, &mut |_| {});
+        let success = r.validation.as_ref().map(|v| v.success_rate);
+        let solved = r.source.is_some() && success == Some(1.0);
+        rows.push(Row {
+            task: name.to_string(),
+            status: if solved {
+                "solved"
+            } else if r.source.is_some() {
+                "not general"
+            } else {
+                "unsolved"
+            },
+            seconds: r.elapsed.as_secs_f64(),
+            rollouts: r.rollouts,
+            programs: r.counters.programs,
+            env_steps: r.counters.env_steps,
+            success,
+        });
+        let Some(source) = r.source.as_ref().filter(|_| solved || a.keep_going) else {
+            // For the record: the best program, which later tasks do not use.
+            if let Some(best) = r.source.as_ref().or(r.best_source.as_ref()) {
+                let path = out.join(format!("{name}.partial.regus"));
+                let rate = success.map_or("no program solved the search seeds".to_string(), |s| {
+                    format!("success {:.1}% on seeds {}", s * 100.0, c.eval_seeds)
+                });
+                let _ = std::fs::write(
+                    &path,
+                    format!("// {name}: the best program of `regusc curriculum`, not accepted: {rate}.\n{best}"),
+                );
+            }
+            failed = true;
+            // Later tasks may need this one's skill: the curriculum stops here.
+            break;
+        };
+        if !solved {
+            failed = true;
+        }
+        let header = format!(
+            "// {name}: synthesized by `regusc curriculum` (task {} of {}), {:.2} s, {} programs evaluated.\n// measured on seeds {}: success {:.1}%\n",
+            rows.len(),
+            c.tasks.len(),
+            r.elapsed.as_secs_f64(),
+            r.counters.programs,
+            c.eval_seeds,
+            success.unwrap_or(0.0) * 100.0
+        );
+        if let Err(e) = std::fs::write(&program_path, format!("{header}{source}")) {
+            print_plain(
+                ctx,
+                &Diagnostic::error(
+                    "E0503",
+                    format!("cannot write `{}`: {e}", program_path.display()),
+                ),
+            );
+            return 1;
+        }
+        if let Some(l) = &step.lift {
+            let how = lift::Lift {
+                name: &l.name,
+                object: &l.object,
+                param: &l.param,
+                ty: &l.ty,
+            };
+            let module = match lift::lift(source, &how) {
+                Ok(m) => m,
+                Err(e) => {
+                    return bad(
+                        ctx,
+                        format!("{name}: cannot lift: {e}"),
+                        "lift names an object the program uses",
+                    )
+                }
+            };
+            let path = out.join("lib").join(format!("{}.regus", l.name));
+            let text = format!(
+                "// `{}`: the solution of {name} lifted over `{}: {}` (regusc curriculum). The\n// annotations are the pre-states under which its calls were seen.\n{module}",
+                l.name, l.param, l.ty
+            );
+            if let Err(e) = std::fs::write(&path, text) {
+                print_plain(
+                    ctx,
+                    &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", path.display())),
+                );
+                return 1;
+            }
+        }
+        record(&mut skills);
+    }
+    let total = started.elapsed().as_secs_f64();
+    match a.format {
+        Format::Json => {
+            let v = json!({
+                "env": c.env,
+                "curriculum": !a.no_curriculum,
+                "seconds": total,
+                "tasks": rows.iter().map(|r| json!({
+                    "task": r.task,
+                    "status": r.status,
+                    "seconds": r.seconds,
+                    "rollouts": r.rollouts,
+                    "programs_evaluated": r.programs,
+                    "environment_steps": r.env_steps,
+                    "success_rate": r.success,
+                })).collect::<Vec<_>>(),
+            });
+            outln!("{v}");
+        }
+        Format::Human => {
+            outln!(
+                "| task | status | seconds | rollouts | programs | env steps | success on {} |",
+                c.eval_seeds
+            );
+            outln!("|---|---|---:|---:|---:|---:|---:|");
+            for r in &rows {
+                outln!(
+                    "| {} | {} | {:.2} | {} | {} | {} | {} |",
+                    r.task,
+                    r.status,
+                    r.seconds,
+                    r.rollouts,
+                    r.programs,
+                    r.env_steps,
+                    r.success
+                        .map_or("–".to_string(), |s| format!("{:.1}%", s * 100.0))
+                );
+            }
+            outln!("\n{} task(s), {total:.1} s in all", rows.len());
+        }
+    }
+    u8::from(failed)
+}

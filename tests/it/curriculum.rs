@@ -1,0 +1,146 @@
+//! `regusc curriculum`: tasks synthesized in order, solutions lifted to typed library modules that
+//! `check` accepts, reruns that go on from what is written, and descriptions that are refused.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn regusc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_regusc"))
+        .args(args)
+        .current_dir(crate::support::root())
+        .output()
+        .expect("binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("regusc-curriculum-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch");
+    d
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p.display().to_string()
+}
+
+const CROSSING: &str = r#"{
+  "env": "minigrid",
+  "eval_seeds": "1..300",
+  "tasks": [
+    {
+      "task": "randomCrossing",
+      "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()"],
+      "actions": ["move()", "turnLeft()", "turnRight()"],
+      "lift": { "name": "crossingGet", "object": "goal", "type": "target" },
+      "timeout": 60
+    }
+  ]
+}"#;
+
+#[test]
+fn a_solution_becomes_a_typed_library_skill_and_reruns_resume() {
+    let d = scratch("crossing");
+    let file = write(&d, "curriculum.json", CROSSING);
+    let out = d.join("out");
+    let out_s = out.display().to_string();
+    let o = regusc(&["curriculum", &file, "--out", &out_s, "--format", "json"]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(v["tasks"][0]["status"], "solved");
+    assert_eq!(v["tasks"][0]["success_rate"], 1.0);
+    // The program, and the skill lifted from it: the goal became a `target` parameter.
+    let program = std::fs::read_to_string(out.join("randomCrossing.regus")).expect("program");
+    assert!(
+        program.contains("// measured on seeds 1..300: success 100.0%"),
+        "{program}"
+    );
+    let lib = std::fs::read_to_string(out.join("lib/crossingGet.regus")).expect("module");
+    assert!(lib.contains("def crossingGet(o: target) {"), "{lib}");
+    assert!(
+        !lib.contains("goal"),
+        "every use of the object is the parameter: {lib}"
+    );
+    assert!(lib.contains("@pre("), "the annotations are kept: {lib}");
+    // Later programs call it on any target, and the type checker keeps items apart from doors.
+    let caller = write(
+        &d,
+        "caller.regus",
+        "import minigrid;\nimport lib.crossingGet;\ncrossingGet(key);\ncrossingGet(lockedDoor);\n",
+    );
+    let o = regusc(&["check", &caller, "--lib", &out_s]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let lib_path = out.join("lib/crossingGet.regus").display().to_string();
+    assert_eq!(
+        regusc(&["check", &lib_path, "--lib", &out_s]).status.code(),
+        Some(0)
+    );
+    // It solves the task when run as the program.
+    let o = regusc(&[
+        "eval",
+        &caller,
+        "--env",
+        "minigrid",
+        "--task",
+        "randomCrossing",
+        "--seeds",
+        "1..50",
+        "--lib",
+        &out_s,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // A rerun goes on from what is written.
+    let o = regusc(&["curriculum", &file, "--out", &out_s, "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(v["tasks"][0]["status"], "resumed");
+    assert_eq!(v["tasks"][0]["success_rate"], 1.0);
+}
+
+#[test]
+fn bad_descriptions_are_refused() {
+    let d = scratch("bad");
+    let out = d.join("out").display().to_string();
+    for (text, what) in [
+        ("{ \"env\": \"minigrid\" ", "not JSON"),
+        (
+            r#"{ "env": "minigrid", "tasks": [], "colour": 1 }"#,
+            "unknown field",
+        ),
+        (
+            r#"{ "env": "minigrid", "tasks": [ { "task": "randomCrossing", "predicates": ["present(gaol)"], "actions": ["move()"] } ] }"#,
+            "unknown predicate",
+        ),
+        (
+            r#"{ "env": "minigrid", "tasks": [ { "task": "randomCrossing", "predicates": [], "actions": ["move()"], "uses": ["fly(goal)"] } ] }"#,
+            "a skill no task lifts",
+        ),
+        (
+            r#"{ "env": "minigrid", "tasks": [ { "task": "crossing", "predicates": [], "actions": [] } ] }"#,
+            "unknown task",
+        ),
+    ] {
+        let file = write(&d, "c.json", text);
+        let o = regusc(&["curriculum", &file, "--out", &out]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{what}: {err}");
+        assert!(err.contains("error[E0511]"), "{what}: {err}");
+    }
+}
