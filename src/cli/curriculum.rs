@@ -9,10 +9,9 @@ use super::{print_plain, Ctx, Format};
 use crate::diag::Diagnostic;
 use crate::session::Session;
 use crate::synth::{self, lift, Vocabulary};
-use rayon::prelude::*;
 use serde::Deserialize;
 use serde_json::json;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 #[derive(clap::Args, Debug)]
@@ -21,11 +20,11 @@ pub struct CurriculumArgs {
     /// the earlier skills it may call, and how its solution is lifted).
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
-    /// Where the programs (`<task>.regus`) and library modules (`lib/<skill>.regus`) are written
-    /// (default: the description's folder).
+    /// Where the programs (`<task>.regus`) and library modules (`lib/<skill>.regus`) are written,
+    /// and read back by a rerun.
     #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// The ablation: no task may call the skills of earlier ones.
+    pub out: PathBuf,
+    /// The ablation: no task may call the skills of earlier ones or start from their programs.
     #[arg(long)]
     pub no_curriculum: bool,
     /// Synthesize every task again, also where a program is already written.
@@ -154,12 +153,7 @@ where
             "write a half-open range such as `1..1000`",
         );
     };
-    let out = a.out.clone().unwrap_or_else(|| {
-        a.file
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_else(|| PathBuf::from("."))
-    });
+    let out = a.out.clone();
     if let Err(e) = std::fs::create_dir_all(out.join("lib")) {
         print_plain(
             ctx,
@@ -210,21 +204,7 @@ where
             }
         };
         let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
-            let mut s = session();
-            let id = s.add_source("<synthesized>", source);
-            let Some(program) = s.compile(id).program else {
-                return seeds.map(|_| f64::NEG_INFINITY).collect();
-            };
-            seeds
-                .into_par_iter()
-                .map_init(
-                    || D::new(task),
-                    |k, seed| {
-                        k.reset_seed(seed);
-                        crate::eval::run(&program, k, crate::eval::Limits::default()).reward
-                    },
-                )
-                .collect()
+            synth::validate(session(), source, seeds, &|| D::new(task))
         };
         let lifted_ok = step
             .lift
@@ -283,7 +263,7 @@ where
                 }
             }
         }
-        let start_text = match &step.start {
+        let start_text = match step.start.as_ref().filter(|_| !a.no_curriculum) {
             None => None,
             Some(t) => {
                 let path = out.join(format!("{t}.regus"));

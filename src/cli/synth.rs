@@ -7,7 +7,6 @@ use crate::diag::Diagnostic;
 use crate::session::Session;
 use crate::synth::curve::Curve;
 use crate::synth::{self, Config, Synthesis, Vocabulary};
-use rayon::prelude::*;
 use serde_json::json;
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -239,21 +238,9 @@ where
         k
     };
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
-        let mut s = Session::with_env(info.name);
-        let id = s.add_source("<synthesized>", source);
-        let Some(program) = s.compile(id).program else {
-            return seeds.map(|_| f64::NEG_INFINITY).collect();
-        };
-        seeds
-            .into_par_iter()
-            .map_init(
-                || D::new(task),
-                |k, seed| {
-                    k.reset_seed(seed);
-                    crate::eval::run(&program, k, crate::eval::Limits::default()).reward
-                },
-            )
-            .collect()
+        synth::validate(Session::with_env(info.name), source, seeds, &|| {
+            D::new(task)
+        })
     };
     let show = std::io::stderr().is_terminal() && a.format == Format::Human;
     let mut curve = Curve::default();

@@ -6,7 +6,6 @@ use super::{Karel, Task, KAREL};
 use crate::domain::Domain;
 use crate::session::Session;
 use crate::synth::{complete::Params, Config, Vocabulary};
-use rayon::prelude::*;
 
 /// The predicate instances and skill applications of `stdlib/karel.regus`.
 pub fn vocabulary() -> Vocabulary {
@@ -54,20 +53,8 @@ pub fn environment(task: Task) -> impl Fn(u64) -> Karel + Sync {
 /// program that does not compile scores −∞ everywhere.
 pub fn validator(task: Task) -> impl Fn(&str, std::ops::Range<u64>) -> Vec<f64> + Sync {
     move |source, seeds| {
-        let mut s = Session::with_env("karel");
-        let id = s.add_source("<synthesized>", source);
-        let Some(program) = s.compile(id).program else {
-            return seeds.map(|_| f64::NEG_INFINITY).collect();
-        };
-        seeds
-            .into_par_iter()
-            .map_init(
-                || Karel::new(task),
-                |k, seed| {
-                    k.reset_seed(seed);
-                    crate::eval::run(&program, k, crate::eval::Limits::default()).reward
-                },
-            )
-            .collect()
+        crate::synth::validate(Session::with_env("karel"), source, seeds, &|| {
+            Karel::new(task)
+        })
     }
 }

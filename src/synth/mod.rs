@@ -269,6 +269,29 @@ impl Vocabulary {
     }
 }
 
+/// The held-out validation of a synthesized program through the real pipeline: compile `source` in
+/// `session` and run it on `seeds` in parallel, each from `fresh()` reset on the seed; the rewards
+/// come in seed order. A program that does not compile scores −∞ everywhere.
+pub fn validate<D: Domain + Send>(
+    mut session: crate::session::Session,
+    source: &str,
+    seeds: std::ops::Range<u64>,
+    fresh: &(dyn Fn() -> D + Sync),
+) -> Vec<f64> {
+    use rayon::prelude::*;
+    let id = session.add_source("<synthesized>", source);
+    let Some(program) = session.compile(id).program else {
+        return seeds.map(|_| f64::NEG_INFINITY).collect();
+    };
+    seeds
+        .into_par_iter()
+        .map_init(fresh, |d, seed| {
+            d.reset_seed(seed);
+            crate::eval::run(&program, d, crate::eval::Limits::default()).reward
+        })
+        .collect()
+}
+
 /// Synthesize a program for the environment `make(seed)` builds (reset on that seed).
 /// `validate(source, seeds)` runs a candidate solution, as ReGuS source, on held-out seeds and returns
 /// its rewards (the caller compiles it with the real checker and interpreter). `progress` is called
