@@ -52,22 +52,23 @@ pub struct SynthArgs {
     /// Rounds of: validate, add a failing held-out seed to the search seeds, search again.
     #[arg(long, default_value_t = 20)]
     pub rounds: usize,
-    /// The exploration constant Cp of the tree search over sketches.
-    #[arg(long, default_value_t = 0.2)]
-    pub cp: f64,
+    /// The exploration constant Cp of the tree search over sketches (default 0.2; seeder 1.0).
+    #[arg(long)]
+    pub cp: Option<f64>,
     /// The value term of a sketch's score: the best rollout below it (the artifact) or the mean
     /// (the paper's UCT).
     #[arg(long, value_enum, default_value_t = UctArg::Best)]
     pub uct: UctArg,
     /// Also close a loop body where the loop has not moved the agent and would end (the artifact
-    /// never closes such a body, so `while (not leftIsClear()) { turnRight(); }` cannot be found).
+    /// never closes such a body, so `while (not leftIsClear()) { turnRight(); }` cannot be found;
+    /// on by default for seeder).
     #[arg(long)]
     pub close_exiting_loops: bool,
     /// Run every candidate from the start, as the artifact does, instead of going on from where
     /// its parent's runs paused (the same programs, more environment steps; for measurements).
     #[arg(long)]
     pub no_resume: bool,
-    /// Worker threads for candidate evaluation and held-out validation (default: one per core). The program found does
+    /// Worker threads for held-out validation (default: one per core). The program found does
     /// not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -149,7 +150,7 @@ where
         );
         return 2;
     }
-    if !(a.cp.is_finite() && a.cp >= 0.0) {
+    if a.cp.is_some_and(|cp| !(cp.is_finite() && cp >= 0.0)) {
         print_plain(
             ctx,
             &Diagnostic::error("E0509", "bad --cp").with_hint("give a number of 0 or more"),
@@ -224,7 +225,7 @@ where
         sketch,
         // The artifact reaches doorKey's key (0.5) first, then the target.
         sub_goals: defaults.sub_goals,
-        cp: a.cp,
+        cp: a.cp.unwrap_or(defaults.cp),
         uct: match a.uct {
             UctArg::Best => synth::mcts::UctValue::Best,
             UctArg::Mean => synth::mcts::UctValue::Mean,

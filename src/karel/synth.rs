@@ -20,7 +20,11 @@ pub fn vocabulary() -> Vocabulary {
 }
 
 /// The artifact's settings for `task` (spec/synthesis.md): λ 0.2 and 600/3500 pops for seeder and
-/// doorKey, one search seed for the deterministic harvester, doorKey's sub-goal 0.5.
+/// doorKey, one search seed for the deterministic harvester, doorKey's sub-goal 0.5. seeder also
+/// gets two named deviations: loop bodies may end where the loop would exit without having moved
+/// the agent (its general program starts by turning until the left is clear), and Cp 1.0, so that
+/// the tree search reaches two-loop sketches (measured: 100% held-out in 17 s; with Cp 1.0 alone in
+/// 47 s; with the artifact's settings 79.8% after 30 s and 94% after 400 s).
 pub fn config(task: Task) -> Config {
     let mut params = Params::default();
     if matches!(task, Task::Seeder | Task::DoorKey) {
@@ -28,7 +32,9 @@ pub fn config(task: Task) -> Config {
         params.pops = 600;
         params.pops_multi_loop = 3500;
     }
+    params.close_exiting_loops = task == Task::Seeder;
     Config {
+        cp: if task == Task::Seeder { 1.0 } else { 0.2 },
         seeds: if task == Task::Harvester { 1 } else { 5 },
         params,
         sub_goals: if task == Task::DoorKey {

@@ -9,7 +9,6 @@ use super::rules;
 use crate::domain::{Domain, Termination};
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
-use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::sync::atomic::{AtomicBool, Ordering as AtomicOrdering};
@@ -286,11 +285,11 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                 break 'stages;
             };
             let children = s.expand(&c, rng);
-            // The children run in parallel; they are considered in order, so the search does not
-            // depend on the number of threads.
+            // One after the other: evaluating them in parallel (rayon) was measured at the same
+            // wall time for 1.5x the CPU, as one evaluation takes microseconds.
             let parent = c.runs.as_deref();
             let evaluated: Vec<(Verdict<D>, Counters)> = children
-                .into_par_iter()
+                .into_iter()
                 .map(|(prog, search)| s.evaluate(prog, search, parent))
                 .collect();
             for e in evaluated {

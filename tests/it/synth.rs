@@ -221,6 +221,7 @@ fn closing_loops_that_would_end_completes_the_general_seeder_sketch() {
     let mut cfg = regusc::karel::synth::config(Task::Seeder);
     cfg.sketch = Some(sketch);
     cfg.holdout = 300;
+    cfg.params.close_exiting_loops = false;
     // The command line's validation (the annotations are not checked on held-out seeds).
     let make = regusc::karel::synth::environment(Task::Seeder);
     let validate = regusc::karel::synth::validator(Task::Seeder);
