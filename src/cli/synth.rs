@@ -61,9 +61,9 @@ pub struct SynthArgs {
     pub uct: UctArg,
     /// Also close a loop body where the loop has not moved the agent and would end (the artifact
     /// never closes such a body, so `while (not leftIsClear()) { turnRight(); }` cannot be found;
-    /// on by default for seeder).
-    #[arg(long)]
-    pub close_exiting_loops: bool,
+    /// on by default for seeder; `--close-exiting-loops false` gives the artifact's rule).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub close_exiting_loops: Option<bool>,
     /// Run every candidate from the start, as the artifact does, instead of going on from where
     /// its parent's runs paused (the same programs, more environment steps; for measurements).
     #[arg(long)]
@@ -210,7 +210,9 @@ where
         params.lambda = l;
     }
     params.resume = !a.no_resume;
-    params.close_exiting_loops |= a.close_exiting_loops;
+    if let Some(on) = a.close_exiting_loops {
+        params.close_exiting_loops = on;
+    }
     let cfg = Config {
         strategy: a.strategy.into(),
         seed: a.seed,

@@ -505,6 +505,7 @@ fn synth_writes_a_program_that_runs() {
         &["--cp", "nan"],
         &["--threads", "0"],
         &["--uct", "median"],
+        &["--close-exiting-loops", "maybe"],
     ] {
         let mut args = vec!["synth", "--task", "maze"];
         args.extend_from_slice(bad);
