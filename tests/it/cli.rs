@@ -1,7 +1,7 @@
 //! The command line, through the built binary.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 
 fn regusc(args: &[&str]) -> Output {
@@ -30,17 +30,10 @@ fn json(o: &Output) -> serde_json::Value {
 
 /// A scratch folder for one test.
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("regusc-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("scratch");
-    d
+    crate::support::scratch("cli", name)
 }
 
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).expect("write");
-    p.display().to_string()
-}
+use crate::support::write;
 
 const FIG5B: &str = "programs/karel/cleanHouse.regus";
 

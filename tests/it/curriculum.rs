@@ -1,7 +1,6 @@
 //! `regusc curriculum`: tasks synthesized in order, solutions lifted to typed library modules that
 //! `check` accepts, reruns that go on from what is written, and descriptions that are refused.
 
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn regusc(args: &[&str]) -> Output {
@@ -12,17 +11,10 @@ fn regusc(args: &[&str]) -> Output {
         .expect("binary runs")
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("regusc-curriculum-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("scratch");
-    d
-}
+use crate::support::write;
 
-fn write(dir: &Path, name: &str, text: &str) -> String {
-    let p = dir.join(name);
-    std::fs::write(&p, text).expect("write");
-    p.display().to_string()
+fn scratch(name: &str) -> std::path::PathBuf {
+    crate::support::scratch("curriculum", name)
 }
 
 const CROSSING: &str = r#"{

@@ -78,3 +78,18 @@ pub fn default_env(path: &Path) -> &'static str {
 pub fn render(s: &Session, diags: &[Diagnostic]) -> String {
     s.render(diags, ColorChoice::Never)
 }
+
+/// A fresh scratch folder for one test (`kind`: the test module).
+pub fn scratch(kind: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("regusc-{kind}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch");
+    d
+}
+
+/// Write `text` to `dir/name`; the path as a string, for command lines.
+pub fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p.display().to_string()
+}
