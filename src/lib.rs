@@ -60,3 +60,4 @@ pub mod session;
 pub mod span;
 pub mod syntax;
 pub mod synth;
+pub mod worldtext;

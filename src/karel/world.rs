@@ -26,6 +26,7 @@
 use super::tasks::Task;
 use crate::diag::{did_you_mean, Diagnostic, IntoDiagnostic};
 use crate::span::{FileId, Span};
+use crate::worldtext::{self, Word};
 use std::fmt;
 
 /// The largest number of rows or columns a world may have.
@@ -605,13 +606,6 @@ struct Parser<'a> {
     file: FileId,
 }
 
-/// A whitespace-separated word and its byte offset in the file.
-#[derive(Clone, Copy)]
-struct Word<'a> {
-    at: usize,
-    text: &'a str,
-}
-
 impl<'a> Parser<'a> {
     fn span(&self, start: usize, end: usize) -> Span {
         Span::new(self.file, start, end)
@@ -623,45 +617,6 @@ impl<'a> Parser<'a> {
 
     fn err(&self, start: usize, end: usize, kind: WorldErrorKind) -> WorldError {
         WorldError::new(self.span(start, end), kind)
-    }
-
-    /// The lines of the file as (offset of the line, content without comment and line end).
-    fn lines(&self) -> impl Iterator<Item = (usize, &'a str)> + 'a {
-        let text = self.text;
-        let mut offset = 0usize;
-        text.split_inclusive('\n').map(move |raw| {
-            let at = offset;
-            offset += raw.len();
-            let no_comment = match raw.find("//") {
-                Some(p) => raw.get(..p).unwrap_or(raw),
-                None => raw,
-            };
-            (at, no_comment.trim_end())
-        })
-    }
-
-    fn words(at: usize, line: &'a str) -> Vec<Word<'a>> {
-        let mut out = Vec::new();
-        let mut start = None;
-        for (i, ch) in line.char_indices() {
-            if ch.is_whitespace() {
-                if let Some(s) = start.take() {
-                    out.push(Word {
-                        at: at + s,
-                        text: line.get(s..i).unwrap_or(""),
-                    });
-                }
-            } else if start.is_none() {
-                start = Some(i);
-            }
-        }
-        if let Some(s) = start {
-            out.push(Word {
-                at: at + s,
-                text: line.get(s..).unwrap_or(""),
-            });
-        }
-        out
     }
 
     fn number(&self, w: Word<'_>, what: &'static str, max: u64) -> Result<u64, WorldError> {
@@ -729,9 +684,9 @@ impl<'a> Parser<'a> {
         let mut walls: Vec<bool> = Vec::new();
         let mut markers: Vec<u32> = Vec::new();
 
-        for (at, line) in self.lines() {
+        for (at, line) in worldtext::lines(self.text) {
             if grid_line.is_none() {
-                let words = Self::words(at, line);
+                let words = worldtext::words(at, line);
                 let Some(first) = words.first().copied() else {
                     continue;
                 };

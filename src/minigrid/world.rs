@@ -28,6 +28,7 @@ use super::tasks::Task;
 use crate::diag::{did_you_mean, Diagnostic, IntoDiagnostic};
 use crate::karel::Dir;
 use crate::span::{FileId, Span};
+use crate::worldtext::{self, Word};
 
 /// The largest number of rows or columns a world may have.
 pub const MAX_SIDE: usize = 256;
@@ -671,12 +672,6 @@ struct Parser<'a> {
     file: FileId,
 }
 
-#[derive(Clone, Copy)]
-struct Word<'a> {
-    at: usize,
-    text: &'a str,
-}
-
 type Agent = (u64, u64, Dir, Span, Span);
 
 impl<'a> Parser<'a> {
@@ -690,46 +685,6 @@ impl<'a> Parser<'a> {
 
     fn err(&self, start: usize, end: usize, kind: WorldErrorKind) -> WorldError {
         WorldError::new(self.span(start, end), kind)
-    }
-
-    /// (offset of the line, its content without comment and line end)
-    fn lines(&self) -> Vec<(usize, &'a str)> {
-        let mut offset = 0usize;
-        let mut out = Vec::new();
-        for raw in self.text.split_inclusive('\n') {
-            let at = offset;
-            offset += raw.len();
-            let no_comment = match raw.find("//") {
-                Some(p) => raw.get(..p).unwrap_or(raw),
-                None => raw,
-            };
-            out.push((at, no_comment.trim_end()));
-        }
-        out
-    }
-
-    fn words(at: usize, line: &'a str) -> Vec<Word<'a>> {
-        let mut out = Vec::new();
-        let mut start = None;
-        for (i, ch) in line.char_indices() {
-            if ch.is_whitespace() {
-                if let Some(s) = start.take() {
-                    out.push(Word {
-                        at: at + s,
-                        text: line.get(s..i).unwrap_or(""),
-                    });
-                }
-            } else if start.is_none() {
-                start = Some(i);
-            }
-        }
-        if let Some(s) = start {
-            out.push(Word {
-                at: at + s,
-                text: line.get(s..).unwrap_or(""),
-            });
-        }
-        out
     }
 
     fn number(&self, w: Word<'_>, what: &'static str, max: u64) -> Result<u64, WorldError> {
@@ -796,9 +751,9 @@ impl<'a> Parser<'a> {
         let mut cols = 0usize;
         let mut cells: Vec<Cell> = Vec::new();
 
-        for (at, line) in self.lines() {
+        for (at, line) in worldtext::lines(self.text) {
             if grid_line.is_none() {
-                let words = Self::words(at, line);
+                let words = worldtext::words(at, line);
                 let Some(first) = words.first().copied() else {
                     continue;
                 };
