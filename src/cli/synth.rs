@@ -64,6 +64,23 @@ pub struct SynthArgs {
     /// on by default for seeder; `--close-exiting-loops false` gives the artifact's rule).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub close_exiting_loops: Option<bool>,
+    /// A program must also reach each goal (doorKey: the key, then the target) on this many more
+    /// seeds before it counts; the first that fails joins the search seeds and the search goes on
+    /// (default 0, the artifact's way; doorKey 100).
+    #[arg(long, value_name = "N")]
+    pub checks: Option<usize>,
+    /// Let a later stage give the search back to the sub-goal's queue after this many pops
+    /// without reaching its goal (default: never, the artifact's way; doorKey 1500).
+    #[arg(long, value_name = "N")]
+    pub stage_pops: Option<usize>,
+    /// Sketches put a unit hole, one skill call, before every loop: the artifact's `set_unit`,
+    /// asked for doorKey and lost to a bug in its settings (default false; doorKey true).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub unit_holes: Option<bool>,
+    /// A sub-goal counts only where a statement outside every loop reaches it (default false, the
+    /// artifact's way; doorKey true).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub subgoal_top_level: Option<bool>,
     /// Run every candidate from the start, as the artifact does, instead of going on from where
     /// its parent's runs paused (the same programs, more environment steps; for measurements).
     #[arg(long)]
@@ -213,6 +230,12 @@ where
     if let Some(on) = a.close_exiting_loops {
         params.close_exiting_loops = on;
     }
+    if let Some(n) = a.stage_pops {
+        params.stage_pops = Some(n);
+    }
+    if let Some(on) = a.subgoal_top_level {
+        params.subgoal_top_level = on;
+    }
     let cfg = Config {
         strategy: a.strategy.into(),
         seed: a.seed,
@@ -227,6 +250,8 @@ where
         sketch,
         // The artifact reaches doorKey's key (0.5) first, then the target.
         sub_goals: defaults.sub_goals,
+        checks: a.checks.unwrap_or(defaults.checks),
+        unit_holes: a.unit_holes.unwrap_or(defaults.unit_holes),
         cp: a.cp.unwrap_or(defaults.cp),
         uct: match a.uct {
             UctArg::Best => synth::mcts::UctValue::Best,
@@ -316,6 +341,7 @@ where
                 "found": result.source.is_some(),
                 "program": text,
                 "search_seeds": result.search_seeds,
+                "check_seeds": result.checks,
                 "search_reward": result.search_reward,
                 "holdout": result.validation.as_ref().map(|v| json!({
                     "seeds": format!("{}..{}", v.seeds.start, v.seeds.end),
@@ -390,7 +416,16 @@ fn program_text(a: &SynthArgs, task: &str, r: &Synthesis) -> String {
     };
     match (&r.source, &r.validation) {
         (Some(_), Some(v)) => {
-            header.push(format!("// Reward 1 on the search seeds {seeds}."));
+            let checks = match r.checks {
+                0 => String::new(),
+                1 => format!(" and on the check seed {}", a.seed + 500),
+                n => format!(
+                    " and on {n} check seeds ({}, {}, ...)",
+                    a.seed + 500,
+                    a.seed + 1500
+                ),
+            };
+            header.push(format!("// Reward 1 on the search seeds {seeds}{checks}."));
             let joined = (v.seeds.end - v.seeds.start) as usize - v.counted;
             header.push(format!(
                 "// Held-out seeds {}..{}{}: success {:.1}%, mean reward {:.3}.",

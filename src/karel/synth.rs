@@ -24,7 +24,11 @@ pub fn vocabulary() -> Vocabulary {
 /// gets two named deviations: loop bodies may end where the loop would exit without having moved
 /// the agent (its general program starts by turning until the left is clear), and Cp 1.0, so that
 /// the tree search reaches two-loop sketches (measured: 100% held-out in 17 s; with Cp 1.0 alone in
-/// 47 s; with the artifact's settings 79.8% after 30 s and 94% after 400 s).
+/// 47 s; with the artifact's settings 79.8% after 30 s and 94% after 400 s). Every task also checks
+/// a solution on 50 more seeds inside the completer, which goes on searching from the first that
+/// fails (measured, one round each: maze 40% held-out without, 100% with, in 0.4 s instead of 8
+/// rounds and 1.0 s; seeder 4.7 s instead of 17 s; the other tasks unchanged). Not doorKey: with
+/// them it reaches no program within 60 s, without them a 76%-general one).
 pub fn config(task: Task) -> Config {
     let mut params = Params::default();
     if matches!(task, Task::Seeder | Task::DoorKey) {
@@ -36,6 +40,11 @@ pub fn config(task: Task) -> Config {
     Config {
         cp: if task == Task::Seeder { 1.0 } else { 0.2 },
         seeds: if task == Task::Harvester { 1 } else { 5 },
+        checks: if matches!(task, Task::Harvester | Task::DoorKey) {
+            0
+        } else {
+            50
+        },
         params,
         sub_goals: if task == Task::DoorKey {
             vec![0.5]

@@ -59,6 +59,15 @@ pub struct Params {
     pub reward_guided: bool,
     /// At most this many loops and branches a hole may introduce (with `structures`).
     pub max_structures: usize,
+    /// Backtracking over sub-goals: a later stage that has not reached its goal after this many
+    /// pops gives the search back to the previous stage's queue, which goes on to its next
+    /// program. `None`: the artifact's way, where a sub-goal commits the search to the first
+    /// program that reaches it.
+    pub stage_pops: Option<usize>,
+    /// A sub-goal counts only where a statement outside every loop reaches it, so that the
+    /// program's parts run one after the other, as the paper's doorKey program does (a loop that
+    /// reached it would go on where the next part should begin). Off: the artifact's way.
+    pub subgoal_top_level: bool,
 }
 
 /// The control structures a hole may become, besides skill calls.
@@ -85,6 +94,8 @@ impl Default for Params {
             structures: Structures::None,
             reward_guided: true,
             max_structures: 3,
+            stage_pops: None,
+            subgoal_top_level: false,
         }
     }
 }
@@ -98,6 +109,10 @@ pub struct Env<'a, D> {
     pub goals: &'a [f64],
     /// Pairs of action indices that undo each other (`turnLeft`/`turnRight`, `pickUp`/`put`).
     pub inverse: &'a [(u16, u16)],
+    /// Initial states a program must also reach each goal on before it counts (before the search
+    /// moves on to the next goal, or as the solution); the first that fails joins the search
+    /// seeds instead. Empty: the artifact's way.
+    pub checks: &'a [D],
 }
 
 impl Counters {
@@ -210,6 +225,12 @@ enum Verdict<D> {
 
 struct Search<'e, 'a, D> {
     env: &'e Env<'a, D>,
+    /// The search seeds' initial states: the environment's, then the sub-goal checks that joined.
+    base: Vec<D>,
+    /// The sub-goal checks that have not joined the search seeds.
+    checks: Vec<D>,
+    /// Whether the current goal is the last one.
+    last: bool,
     /// The search seeds' initial states, stopping at the current goal.
     starts: Vec<D>,
     goal: f64,
@@ -235,19 +256,12 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
     } else {
         env.goals.to_vec()
     };
-    let staged = |g: f64| -> Vec<D> {
-        env.starts
-            .iter()
-            .map(|d| {
-                let mut d = d.clone();
-                d.set_goal(g);
-                d
-            })
-            .collect()
-    };
     let mut s = Search {
         env,
-        starts: staged(goals[0]),
+        base: env.starts.to_vec(),
+        checks: env.checks.to_vec(),
+        last: goals.len() == 1,
+        starts: Vec::new(),
         goal: goals[0],
         params,
         counters,
@@ -256,54 +270,79 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
         best: f64::NEG_INFINITY,
         best_program: None,
     };
+    s.set_stage(&goals, 0);
     let budget = if count_loops(&sketch) >= 2 {
         params.pops_multi_loop
     } else {
         params.pops
     };
     let mut stage = 0;
+    // With backtracking: the queues of the earlier stages, and the pops at which this one began.
+    let mut saved: Vec<BinaryHeap<Cand<D>>> = Vec::new();
+    let mut stage_began = 0;
     let mut start = Some(sketch);
     let mut pops = 0;
     'stages: loop {
-        if let Some(first) = start.take() {
-            if let Some(found) = s.consider(first, 0) {
-                match s.next_stage(&goals, &mut stage, &staged) {
-                    true => {
-                        start = Some(found);
-                        continue 'stages;
+        let found = match start.take() {
+            Some(first) => s.consider(first, 0),
+            None => None,
+        };
+        let found = match found {
+            Some(found) => Some(found),
+            None => 'pop: {
+                while pops < budget {
+                    if stop.now() {
+                        break 'stages;
                     }
-                    false => return s.done(Some(found)),
-                }
-            }
-        }
-        while pops < budget {
-            if stop.now() {
-                break 'stages;
-            }
-            pops += 1;
-            let Some(c) = s.queue.pop() else {
-                break 'stages;
-            };
-            let children = s.expand(&c, rng);
-            // One after the other: evaluating them in parallel (rayon) was measured at the same
-            // wall time for 1.5x the CPU, as one evaluation takes microseconds.
-            let parent = c.runs.as_deref();
-            let evaluated: Vec<(Verdict<D>, Counters)> = children
-                .into_iter()
-                .map(|(prog, search)| s.evaluate(prog, search, parent))
-                .collect();
-            for e in evaluated {
-                if let Some(found) = s.consider_evaluated(e) {
-                    if s.next_stage(&goals, &mut stage, &staged) {
-                        // A sub-goal on every seed: search on from this program, with a new queue.
-                        start = Some(found);
-                        continue 'stages;
+                    if stage > 0 && params.stage_pops.is_some_and(|n| pops - stage_began >= n) {
+                        break;
                     }
-                    return s.done(Some(found));
+                    pops += 1;
+                    let Some(c) = s.queue.pop() else {
+                        break;
+                    };
+                    let children = s.expand(&c, rng);
+                    // One after the other: evaluating them in parallel (rayon) was measured at the
+                    // same wall time for 1.5x the CPU, as one evaluation takes microseconds.
+                    let parent = c.runs.as_deref();
+                    let evaluated: Vec<(Verdict<D>, Counters)> = children
+                        .into_iter()
+                        .map(|(prog, search)| s.evaluate(prog, search, parent))
+                        .collect();
+                    for e in evaluated {
+                        if let Some(found) = s.consider_evaluated(e) {
+                            break 'pop Some(found);
+                        }
+                    }
                 }
+                None
             }
+        };
+        match found {
+            Some(found) if stage + 1 < goals.len() => {
+                // A sub-goal on every seed: search on from this program, with a new queue (the
+                // old one kept when a later stage may give the search back).
+                let queue = std::mem::take(&mut s.queue);
+                if params.stage_pops.is_some() {
+                    saved.push(queue);
+                }
+                stage += 1;
+                s.set_stage(&goals, stage);
+                stage_began = pops;
+                start = Some(found);
+            }
+            Some(found) => return s.done(Some(found)),
+            None => match saved.pop() {
+                // This stage found nothing in its share: back to the previous stage's queue.
+                Some(queue) if pops < budget => {
+                    stage -= 1;
+                    s.set_stage(&goals, stage);
+                    s.queue = queue;
+                    stage_began = pops;
+                }
+                _ => break,
+            },
         }
-        break;
     }
     s.done(None)
 }
@@ -322,21 +361,17 @@ fn count_loops(block: &[Stmt]) -> usize {
 }
 
 impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
-    /// After a success: move on to the next goal if there is one (clearing the queue).
-    fn next_stage(
-        &mut self,
-        goals: &[f64],
-        stage: &mut usize,
-        staged: &dyn Fn(f64) -> Vec<D>,
-    ) -> bool {
-        if *stage + 1 >= goals.len() {
-            return false;
-        }
-        *stage += 1;
-        self.goal = goals[*stage];
-        self.starts = staged(self.goal);
-        self.queue.clear();
-        true
+    /// Search for `goals[stage]`: the search seeds stop there.
+    fn set_stage(&mut self, goals: &[f64], stage: usize) {
+        self.goal = goals[stage];
+        self.last = stage + 1 == goals.len();
+        self.starts = self.base.iter().map(|d| self.staged(d)).collect();
+    }
+
+    fn staged(&self, d: &D) -> D {
+        let mut d = d.clone();
+        d.set_goal(self.goal);
+        d
     }
 
     fn done(self, solution: Option<Vec<Stmt>>) -> Completion {
@@ -376,6 +411,15 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             match verdict {
                 Verdict::Fail => {}
                 Verdict::Success { prog, mean } => {
+                    if let Some(i) = self.failing_check(&prog) {
+                        // The goal is not reached there: that state joins the search seeds, and
+                        // the program is searched on from it.
+                        let d = self.checks.remove(i);
+                        self.starts.push(self.staged(&d));
+                        self.base.push(d);
+                        pending.push((prog, self.starts.len() - 1));
+                        continue;
+                    }
                     self.note_best(&prog, mean);
                     return Some(prog);
                 }
@@ -433,6 +477,30 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                         });
                     }
                 }
+            }
+        }
+        None
+    }
+
+    /// A run that reached a sub-goal inside a loop, where that does not count.
+    fn misplaced(&self, run: &exec::Run) -> bool {
+        self.params.subgoal_top_level
+            && !self.last
+            && run.done_in_loop
+            && matches!(run.stop, Stop::Done(Termination::Goal))
+    }
+
+    /// The first check on which `prog`, run without condition checks, stays below the current
+    /// goal.
+    fn failing_check(&mut self, prog: &[Stmt]) -> Option<usize> {
+        let goal = self.goal - 1e-9;
+        for i in 0..self.checks.len() {
+            let mut d = self.staged(&self.checks[i]);
+            let mut copy = prog.to_vec();
+            let run = exec::run(&mut copy, &mut d, self.env.table, Mode::Forced);
+            self.counters.env_steps += run.skills;
+            if run.reward < goal || self.misplaced(&run) {
+                return Some(i);
             }
         }
         None
@@ -505,6 +573,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             };
             let mut seeds: Vec<(exec::Run, Option<exec::Checkpoint<D>>)> = Vec::with_capacity(n);
             let (run, cp) = self.run_seed(search, &mut prog, mode, parent, cost);
+            if self.misplaced(&run) {
+                return Verdict::Fail;
+            }
             let reached = match &run.stop {
                 Stop::Done(Termination::Failure) => return Verdict::Fail,
                 Stop::Done(_) if run.reward < goal => return Verdict::Fail,
@@ -527,6 +598,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     Mode::Forced
                 };
                 let (r, c) = self.run_seed(i, &mut copy, mode, parent, cost);
+                if self.misplaced(&r) {
+                    return Verdict::Fail;
+                }
                 match r.stop {
                     Stop::Done(Termination::Failure) => return Verdict::Fail,
                     Stop::Done(_) if r.reward < goal => return Verdict::Fail,
@@ -636,6 +710,21 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             !parent.is_empty() && matches!(prog::stmt_at(&mut probe, parent), Some(Stmt::If { .. }))
         };
         let mut out = Vec::new();
+        if kind == HoleKind::Unit {
+            // Exactly one skill call, and the hole is gone.
+            for a in self.actions(previous, rng) {
+                let mut child = prog.to_vec();
+                if let Some((block, i)) = prog::block_at(&mut child, path) {
+                    block[i] = Stmt::Act {
+                        action: a,
+                        pre: Abs::BOTTOM,
+                        post: Abs::BOTTOM,
+                    };
+                    out.push(child);
+                }
+            }
+            return out;
+        }
         for a in self.actions(previous, rng) {
             let mut child = prog.to_vec();
             if let Some((block, i)) = prog::block_at(&mut child, path) {

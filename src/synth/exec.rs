@@ -33,6 +33,8 @@ pub struct Run {
     pub stop: Stop,
     /// Environment steps (skills) taken.
     pub skills: u64,
+    /// The run ended (goal, failure, fuel) at a skill inside a loop.
+    pub done_in_loop: bool,
 }
 
 /// The predicate instances and actions a program is made of.
@@ -94,6 +96,7 @@ struct Machine<'t, 'a, D> {
     /// Take a checkpoint where the run pauses (before the enclosing loops unwind).
     capture: bool,
     paused: Option<Checkpoint<D>>,
+    done_in_loop: bool,
 }
 
 /// A run paused at a hole or a breakpoint: what it takes to go on from the statement at `path`
@@ -137,6 +140,7 @@ pub fn run_capture<D: Domain + Clone>(
         loops: Vec::new(),
         capture: true,
         paused: None,
+        done_in_loop: false,
     };
     let mut path = Vec::new();
     let flow = m.block(prog, &mut path);
@@ -171,6 +175,7 @@ pub fn resume<D: Domain + Clone>(
         loops,
         capture: true,
         paused: None,
+        done_in_loop: false,
     };
     join_conditions(prog, &conditions, Some(&target));
     let mut path = Vec::new();
@@ -279,6 +284,7 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                 reward: self.reward,
                 stop,
                 skills: self.skills,
+                done_in_loop: self.done_in_loop,
             },
             checkpoint,
         )
@@ -308,6 +314,7 @@ pub fn run<D: Domain + Clone>(
         loops: Vec::new(),
         capture: false,
         paused: None,
+        done_in_loop: false,
     };
     let mut path = Vec::new();
     let stop = match m.block(prog, &mut path) {
@@ -318,6 +325,7 @@ pub fn run<D: Domain + Clone>(
         reward: m.reward,
         stop,
         skills: m.skills,
+        done_in_loop: m.done_in_loop,
     }
 }
 
@@ -478,7 +486,10 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                     rules::action_hoare(pre, post, before, after, self.table.instances.len());
                 }
                 match self.domain.status() {
-                    Some(t) => Flow::Stop(Stop::Done(t)),
+                    Some(t) => {
+                        self.done_in_loop = !self.loops.is_empty();
+                        Flow::Stop(Stop::Done(t))
+                    }
                     None => Flow::Normal,
                 }
             }

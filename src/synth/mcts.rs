@@ -16,6 +16,9 @@ pub enum Sk {
     S,
     /// A block hole `??C` for the completer.
     C,
+    /// A unit hole: exactly one skill call (the artifact's `set_unit` sketches put one before
+    /// every loop).
+    U,
 }
 
 /// Loops in a sketch.
@@ -33,7 +36,7 @@ pub fn has_s(s: &[Sk]) -> bool {
     s.iter().any(|x| match x {
         Sk::S => true,
         Sk::While(_, b) => has_s(b),
-        Sk::C => false,
+        Sk::C | Sk::U => false,
     })
 }
 
@@ -50,15 +53,16 @@ fn replace_leftmost(s: &mut Vec<Sk>, with: &[Sk]) -> bool {
                     return true;
                 }
             }
-            Sk::C => {}
+            Sk::C | Sk::U => {}
         }
     }
     false
 }
 
 /// The sketches one production away: the leftmost `S` becomes `while (ℓ) { S }; S` for every literal
-/// (while fewer than `max_loops` loops), or `C` once the top level holds a loop.
-pub fn children(s: &[Sk], literals: &[Lit], max_loops: usize) -> Vec<Vec<Sk>> {
+/// (while fewer than `max_loops` loops; with `unit`, `U; while (ℓ) { S }; S`), or `C` once the top
+/// level holds a loop.
+pub fn children(s: &[Sk], literals: &[Lit], max_loops: usize, unit: bool) -> Vec<Vec<Sk>> {
     let mut out = Vec::new();
     if !has_s(s) {
         return out;
@@ -66,7 +70,11 @@ pub fn children(s: &[Sk], literals: &[Lit], max_loops: usize) -> Vec<Vec<Sk>> {
     if loops(s) < max_loops {
         for &l in literals {
             let mut c = s.to_vec();
-            replace_leftmost(&mut c, &[Sk::While(l, vec![Sk::S]), Sk::S]);
+            if unit {
+                replace_leftmost(&mut c, &[Sk::U, Sk::While(l, vec![Sk::S]), Sk::S]);
+            } else {
+                replace_leftmost(&mut c, &[Sk::While(l, vec![Sk::S]), Sk::S]);
+            }
             out.push(c);
         }
     }
@@ -84,6 +92,7 @@ pub fn rollout_key(s: &[Sk]) -> Vec<Sk> {
         .map(|x| match x {
             Sk::While(l, b) => Sk::While(*l, rollout_key(b)),
             Sk::S | Sk::C => Sk::C,
+            Sk::U => Sk::U,
         })
         .collect()
 }
@@ -97,6 +106,7 @@ pub fn to_program(s: &[Sk]) -> Vec<Stmt> {
                 cond: *l,
                 body: to_program(body),
             }),
+            Sk::U => out.push(Stmt::Hole(HoleKind::Unit)),
             Sk::S | Sk::C => {
                 // Two holes in a row are one.
                 if !matches!(out.last(), Some(Stmt::Hole(_))) {
@@ -137,6 +147,8 @@ pub struct Tree {
     pub nodes: Vec<Node>,
     pub literals: Vec<Lit>,
     pub max_loops: usize,
+    /// Sketches put a unit hole before every loop.
+    pub unit: bool,
     /// Weight of the depth in the score (the artifact's `cost_ratio`).
     pub depth_weight: f64,
     /// The exploration constant Cp.
@@ -159,6 +171,7 @@ impl Tree {
             }],
             literals,
             max_loops,
+            unit: false,
             depth_weight: 0.2,
             cp: 0.2,
             value: UctValue::Best,
@@ -169,7 +182,12 @@ impl Tree {
         if self.nodes[n].children.is_some() {
             return;
         }
-        let kids = children(&self.nodes[n].sketch, &self.literals, self.max_loops);
+        let kids = children(
+            &self.nodes[n].sketch,
+            &self.literals,
+            self.max_loops,
+            self.unit,
+        );
         let depth = self.nodes[n].depth + 1;
         let mut ids = Vec::with_capacity(kids.len());
         for sketch in kids {
@@ -295,15 +313,34 @@ mod tests {
     fn the_sketch_grammar_of_the_artifact() {
         let root = vec![Sk::S];
         // The root: only `while (ℓ) { S }; S`, one per literal (`S → C` needs a loop on top).
-        let kids = children(&root, &lits(), 3);
+        let kids = children(&root, &lits(), 3, false);
         assert_eq!(kids.len(), 4);
         assert!(kids.iter().all(|k| loops(k) == 1));
         // Below it, the leftmost `S` (the loop body) may also become `C`.
-        let grand = children(&kids[0], &lits(), 3);
+        let grand = children(&kids[0], &lits(), 3, false);
         assert_eq!(grand.len(), 5);
         assert_eq!(grand.iter().filter(|k| loops(k) == 1).count(), 1);
         // No loops beyond the limit.
-        assert!(children(&kids[0], &lits(), 1).iter().all(|k| loops(k) == 1));
+        assert!(children(&kids[0], &lits(), 1, false)
+            .iter()
+            .all(|k| loops(k) == 1));
+    }
+
+    #[test]
+    fn unit_holes_come_before_every_loop() {
+        let kids = children(&[Sk::S], &lits(), 3, true);
+        assert_eq!(kids.len(), 4);
+        for k in &kids {
+            assert!(matches!(k.as_slice(), [Sk::U, Sk::While(_, b), Sk::S] if b == &vec![Sk::S]));
+        }
+        // A loop in the body gets its own; the rollout's program keeps the unit hole.
+        let grand = children(&kids[0], &lits(), 3, true);
+        assert!(grand
+            .iter()
+            .any(|g| matches!(&g[1], Sk::While(_, b) if b.first() == Some(&Sk::U))));
+        let p = to_program(&kids[0]);
+        assert!(matches!(p[0], Stmt::Hole(HoleKind::Unit)));
+        assert!(matches!(p[1], Stmt::While { .. }));
     }
 
     #[test]

@@ -67,6 +67,13 @@ pub struct Config {
     pub sketch: Option<Vec<Stmt>>,
     /// Goals below the task's to reach first, in order (doorKey: 0.5, the key).
     pub sub_goals: Vec<f64>,
+    /// How many more seeds (`seed + 500`, `seed + 1500`, ...) a program must also reach each goal
+    /// on before it counts; the first that fails joins the search seeds and the search goes on
+    /// (0: the artifact's way). Unlike held-out validation, this happens inside the completer.
+    pub checks: usize,
+    /// Sketches put a unit hole (one skill call) before every loop: the artifact's `set_unit`,
+    /// which it asks for doorKey but loses to a bug in its settings (`regus-karel.md` §7).
+    pub unit_holes: bool,
     /// The exploration constant Cp of the tree search.
     pub cp: f64,
     /// What a sketch node's score is made of.
@@ -81,6 +88,13 @@ impl Config {
     /// The held-out seeds.
     pub fn holdout_range(&self) -> std::ops::Range<u64> {
         self.holdout_start..self.holdout_start + self.holdout
+    }
+
+    /// The seeds goals are checked on: between the search seeds, never held-out ones.
+    pub fn check_seeds(&self) -> impl Iterator<Item = u64> + '_ {
+        (0..self.checks as u64)
+            .map(|k| self.seed + 500 + 1000 * k)
+            .filter(|s| !self.holdout_range().contains(s))
     }
 }
 
@@ -99,6 +113,8 @@ impl Default for Config {
             rounds: 20,
             sketch: None,
             sub_goals: Vec::new(),
+            checks: 0,
+            unit_holes: false,
             cp: 0.2,
             uct: UctValue::Best,
             cancel: None,
@@ -127,6 +143,8 @@ pub struct Synthesis {
     /// record.
     pub best_source: Option<String>,
     pub search_seeds: Vec<u64>,
+    /// How many check seeds a solution also reached the goal on (`Config::checks`).
+    pub checks: usize,
     /// Mean reward of the program on the search seeds (the best one seen when nothing was found).
     pub search_reward: f64,
     pub validation: Option<Validation>,
@@ -322,6 +340,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         source: None,
         best_source: None,
         search_seeds: search_seeds.clone(),
+        checks: cfg.check_seeds().count(),
         search_reward: 0.0,
         validation: None,
         rollouts: 0,
@@ -335,6 +354,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     for round in 0..cfg.rounds.max(1) {
         result.rounds = round + 1;
         let starts: Vec<D> = search_seeds.iter().map(|&s| make(s)).collect();
+        let checks: Vec<D> = cfg.check_seeds().map(make).collect();
         let goal = starts.first().map_or(1.0, Domain::goal_reward);
         let mut goals: Vec<f64> = cfg
             .sub_goals
@@ -348,6 +368,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             table: &table,
             goals: &goals,
             inverse: &vocab.inverse,
+            checks: &checks,
         };
         let before = result.rollouts;
         let mut report = |p: &Progress| {
@@ -497,6 +518,7 @@ fn search<D: Domain + Clone + Send + Sync>(
     let mut by_size: std::collections::VecDeque<Vec<Sk>> =
         std::collections::VecDeque::from([vec![Sk::S]]);
     let mut tree = Tree::new(vocab.literals(), cfg.max_loops);
+    tree.unit = cfg.unit_holes;
     tree.cp = cfg.cp;
     tree.value = cfg.uct;
     let mut cache: HashMap<Vec<Sk>, f64> = HashMap::new();
@@ -511,7 +533,12 @@ fn search<D: Domain + Clone + Send + Sync>(
         }
         let (n, sketch) = if cfg.strategy == Strategy::EnumSProg {
             let Some(sk) = by_size.pop_front() else { break };
-            by_size.extend(mcts::children(&sk, &tree.literals, cfg.max_loops));
+            by_size.extend(mcts::children(
+                &sk,
+                &tree.literals,
+                cfg.max_loops,
+                cfg.unit_holes,
+            ));
             (None, sk)
         } else {
             let Some(n) = tree.select(rng) else { break };

@@ -102,6 +102,8 @@ pub enum HoleKind {
     Block,
     /// The open end of a branch inserted at a breakpoint: it closes by merging (IF-MERGE).
     Branch,
+    /// A hole that becomes exactly one skill call (the artifact's `set_unit` sketches).
+    Unit,
 }
 
 /// A statement of a partial program.

@@ -344,3 +344,40 @@ fn a_library_procedure_runs_as_one_action() {
     );
     assert_eq!(source(&v, &p, false), "turnAround();\n??\n");
 }
+
+#[test]
+fn a_run_knows_whether_its_goal_was_reached_inside_a_loop() {
+    // fourCorners from its start (row 10, column 2, facing east): one corner (0.25) is the goal.
+    let v = vocab();
+    let table = Table {
+        instances: &v.instances,
+        actions: &v.actions,
+    };
+    let start = || {
+        let mut k = Karel::new(Task::FourCorners);
+        k.reset_seed(0);
+        k.set_goal(0.25);
+        k
+    };
+    let (l, m, p) = (
+        action(&v, "turnLeft()"),
+        action(&v, "move()"),
+        action(&v, "put(marker)"),
+    );
+    let not_present = Lit {
+        inst: inst(&v, "present(marker)"),
+        negated: true,
+    };
+    let corner = || vec![act(l), act(l), act(m), act(p)];
+    let mut top = corner();
+    let r = exec::run(&mut top, &mut start(), &table, Mode::Forced);
+    assert_eq!(r.stop, Stop::Done(crate::domain::Termination::Goal));
+    assert!(!r.done_in_loop);
+    let mut looped = vec![Stmt::While {
+        cond: not_present,
+        body: corner(),
+    }];
+    let r = exec::run(&mut looped, &mut start(), &table, Mode::Forced);
+    assert_eq!(r.stop, Stop::Done(crate::domain::Termination::Goal));
+    assert!(r.done_in_loop);
+}

@@ -340,3 +340,76 @@ fn the_ablations_of_table_1_search_too() {
     let enum_s = evaluated[4].1;
     assert!(enum_s > 10 * regus, "{evaluated:?}");
 }
+
+#[test]
+fn check_seeds_inside_the_completer_make_one_round_enough_for_maze() {
+    // Without checks the first round's maze program fails on held-out states; with 50 check
+    // seeds the completer goes on from each failing one and the first round generalizes.
+    let cfg = Config {
+        rounds: 1,
+        ..config()
+    };
+    let plain = run_synth(Task::Maze, &cfg);
+    let checked = run_synth(
+        Task::Maze,
+        &Config {
+            checks: 50,
+            ..cfg.clone()
+        },
+    );
+    let rate = |r: &Synthesis| r.validation.as_ref().expect("validated").success_rate;
+    assert!(rate(&plain) < 0.9, "{}", rate(&plain));
+    assert_eq!(rate(&checked), 1.0);
+    assert_eq!(checked.checks, 50);
+    // The check seeds sit between the search seeds, away from the held-out ones.
+    let seeds: Vec<u64> = cfg.check_seeds().collect();
+    assert!(seeds.is_empty());
+    let seeds: Vec<u64> = Config { checks: 3, ..cfg }.check_seeds().collect();
+    assert_eq!(seeds, vec![500, 1500, 2500]);
+}
+
+#[test]
+fn unit_holes_put_one_skill_call_before_every_loop() {
+    let r = run_synth(
+        Task::FourCorners,
+        &Config {
+            unit_holes: true,
+            ..config()
+        },
+    );
+    let source = r.source.expect("fourCorners is solved with unit holes too");
+    // At the top level, each `while` follows exactly one skill call.
+    let body = plain(&source);
+    let top: Vec<&str> = body
+        .lines()
+        .filter(|l| !l.starts_with(' ') && !l.starts_with('}') && !l.is_empty())
+        .filter(|l| !l.starts_with("import"))
+        .collect();
+    for (i, l) in top.iter().enumerate() {
+        if l.starts_with("while") {
+            assert!(i > 0 && top[i - 1].ends_with(");"), "{source}");
+            assert!(i < 2 || !top[i - 2].ends_with(");"), "{source}");
+        }
+    }
+    assert!(top.iter().any(|l| l.starts_with("while")), "{source}");
+}
+
+#[test]
+fn a_later_stage_without_pops_gives_the_search_back_to_the_sub_goal() {
+    // fourCorners with a sub-goal of one corner: found as usual; when every later stage must give
+    // up at once, the search goes back to the sub-goal's queue again and again and finds nothing.
+    let cfg = Config {
+        rounds: 1,
+        sub_goals: vec![0.25],
+        ..config()
+    };
+    assert!(run_synth(Task::FourCorners, &cfg).source.is_some());
+    let mut stuck = Config {
+        rollouts: 5,
+        ..cfg.clone()
+    };
+    stuck.params.stage_pops = Some(0);
+    let r = run_synth(Task::FourCorners, &stuck);
+    assert!(r.source.is_none());
+    assert!(r.counters.programs > 0);
+}
