@@ -12,6 +12,10 @@ use crate::synth::{self, lift, Vocabulary};
 use serde::Deserialize;
 use serde_json::json;
 use std::path::PathBuf;
+/// How many of the evaluation seeds an earlier task's program is replayed on when a later task
+/// starts from it.
+const REPLAY: usize = 200;
+
 use std::time::{Duration, Instant};
 
 #[derive(clap::Args, Debug)]
@@ -77,6 +81,8 @@ struct Step {
     rollouts: Option<usize>,
     pops: Option<usize>,
     lambda: Option<f64>,
+    /// Check seeds a solution must also pass inside the completer (`regusc synth --checks`).
+    checks: Option<usize>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -295,8 +301,19 @@ where
                     err!("{}", s.render(&compiled.diagnostics, ctx.color));
                     return 1;
                 };
-                match synth::sketch_from_ir(&p.body, &vocab) {
-                    Ok(sk) => Some(sk),
+                match synth::sketch_from_ir(&p, &vocab) {
+                    Ok(mut sk) => {
+                        // An earlier task's program: its conditions are those of its own task.
+                        if let Some(t) = step.start.as_ref().and_then(|t| D::task_from_name(t)) {
+                            let before = |seed: u64| {
+                                let mut k = D::new(t);
+                                k.reset_seed(seed);
+                                k
+                            };
+                            synth::replay(&mut sk, &vocab, eval.clone().take(REPLAY).map(before));
+                        }
+                        Some(sk)
+                    }
                     Err(_) => {
                         return bad(
                             ctx,
@@ -321,6 +338,9 @@ where
         }
         if let Some(l) = step.lambda {
             cfg.params.lambda = l;
+        }
+        if let Some(n) = step.checks {
+            cfg.checks = n;
         }
         cfg.timeout = Some(Duration::from_secs_f64(step.timeout.unwrap_or(120.0)));
         cfg.holdout_start = eval.start;

@@ -205,7 +205,7 @@ where
                 err!("{}", s.render(&c.diagnostics, ctx.color));
             }
             let Some(p) = c.program else { return 1 };
-            match synth::sketch_from_ir(&p.body, &vocab) {
+            match synth::sketch_from_ir(&p, &vocab) {
                 Ok(sk) => Some(sk),
                 Err(span) => {
                     let d = Diagnostic::error("E0510", "the synthesizer cannot complete this sketch")

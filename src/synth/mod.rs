@@ -612,66 +612,152 @@ fn render(
 
 /// A checked sketch (holes allowed) as a partial program: loops and branches on single literals,
 /// skill calls, holes. Anything else is refused, with the span of the first statement that is.
+/// Calls of the program's procedures (an earlier task's skill, imported) are inlined with their
+/// arguments in place of the parameters, as the artifact inlines `RC_get` into `get`; a `return`
+/// may only end a procedure's body.
 pub fn sketch_from_ir(
-    nodes: &[crate::ir::Node],
+    program: &crate::ir::Program,
     vocab: &Vocabulary,
 ) -> Result<Vec<Stmt>, crate::span::Span> {
-    use crate::ir::{Cond, Node};
-    let lit = |c: &Cond, span| -> Result<Lit, crate::span::Span> {
+    Inliner {
+        program,
+        vocab,
+        depth: 0,
+    }
+    .block(&program.body, &[], false)
+}
+
+/// Widen the conditions of `program` (an earlier task's solution, as a starting sketch) over its
+/// runs from `starts`, without stopping anywhere: the artifact's `execute_and_update`, which gives
+/// the calls of a program the pre- and postconditions under which it was seen to work. A predicate
+/// the earlier task never made true stays false in them, so a later task's new situations (a door
+/// in front) are breakpoints where conditionals get synthesized. Returns the environment steps.
+pub fn replay<D: Domain + Clone>(
+    program: &mut [Stmt],
+    vocab: &Vocabulary,
+    starts: impl IntoIterator<Item = D>,
+) -> u64 {
+    let table = Table {
+        instances: &vocab.instances,
+        actions: &vocab.actions,
+    };
+    let mut steps = 0;
+    for mut d in starts {
+        steps += exec::run(program, &mut d, &table, exec::Mode::Record).skills;
+    }
+    steps
+}
+
+/// Calls nest at most this deep in a sketch (as in the interpreter).
+const MAX_INLINE_DEPTH: usize = 16;
+
+struct Inliner<'p> {
+    program: &'p crate::ir::Program,
+    vocab: &'p Vocabulary,
+    depth: usize,
+}
+
+impl Inliner<'_> {
+    /// The objects `args` stand for inside a call whose arguments are `frame`.
+    fn resolve(args: &crate::ir::Args, frame: &[Id]) -> crate::ir::Args {
+        let objects: Vec<crate::ir::Arg> = args
+            .iter()
+            .map(|a| crate::ir::Arg::object(a.resolve(frame)))
+            .collect();
+        crate::ir::Args::new(&objects)
+    }
+
+    fn lit(
+        &self,
+        c: &crate::ir::Cond,
+        frame: &[Id],
+        span: crate::span::Span,
+    ) -> Result<Lit, crate::span::Span> {
+        use crate::ir::Cond;
         let (c, negated) = match c {
             Cond::Not(inner) => (&**inner, true),
             other => (other, false),
         };
         match c {
-            Cond::Pred { id, args } => vocab
-                .instances
-                .iter()
-                .position(|(p, a)| p == id && a == args)
-                .map(|i| Lit {
-                    inst: i as u16,
-                    negated,
-                })
-                .ok_or(span),
+            Cond::Pred { id, args } => {
+                let args = Self::resolve(args, frame);
+                self.vocab
+                    .instances
+                    .iter()
+                    .position(|(p, a)| p == id && *a == args)
+                    .map(|i| Lit {
+                        inst: i as u16,
+                        negated,
+                    })
+                    .ok_or(span)
+            }
             _ => Err(span),
         }
-    };
-    let mut out = Vec::new();
-    for n in nodes {
-        match n {
-            Node::Skill { id, args, span } => {
-                let action = vocab
-                    .actions
-                    .iter()
-                    .position(|a| a.call.is_none() && a.skill == *id && a.args == *args)
-                    .ok_or(*span)?;
-                out.push(Stmt::Act {
-                    action: action as u16,
-                    pre: prog::Abs::BOTTOM,
-                    post: prog::Abs::BOTTOM,
-                });
-            }
-            Node::While { cond, body, span } => out.push(Stmt::While {
-                cond: lit(cond, *span)?,
-                body: sketch_from_ir(body, vocab)?,
-            }),
-            Node::If {
-                arms,
-                otherwise,
-                span,
-            } if arms.len() == 1 => out.push(Stmt::If {
-                cond: lit(&arms[0].0, *span)?,
-                then: sketch_from_ir(&arms[0].1, vocab)?,
-                otherwise: sketch_from_ir(otherwise, vocab)?,
-            }),
-            Node::Hole { .. } => out.push(Stmt::Hole(prog::HoleKind::Block)),
-            Node::Skip { .. } => {}
-            Node::If { span, .. } | Node::Call { span, .. } | Node::Return { span } => {
-                return Err(*span)
-            }
-            Node::Checked { node, .. } => {
-                out.extend(sketch_from_ir(std::slice::from_ref(node), vocab)?)
+    }
+
+    /// `ends_proc`: the block is a procedure's body, where a last `return` changes nothing.
+    fn block(
+        &mut self,
+        nodes: &[crate::ir::Node],
+        frame: &[Id],
+        ends_proc: bool,
+    ) -> Result<Vec<Stmt>, crate::span::Span> {
+        use crate::ir::Node;
+        let mut out = Vec::new();
+        for (i, n) in nodes.iter().enumerate() {
+            let n = match n {
+                Node::Checked { node, .. } => &**node,
+                other => other,
+            };
+            match n {
+                Node::Skill { id, args, span } => {
+                    let args = Self::resolve(args, frame);
+                    let action = self
+                        .vocab
+                        .actions
+                        .iter()
+                        .position(|a| a.call.is_none() && a.skill == *id && a.args == args)
+                        .ok_or(*span)?;
+                    out.push(Stmt::Act {
+                        action: action as u16,
+                        pre: prog::Abs::BOTTOM,
+                        post: prog::Abs::BOTTOM,
+                    });
+                }
+                Node::Call { proc, args, span } => {
+                    let callee = self.program.procs.get(*proc as usize).ok_or(*span)?;
+                    if self.depth >= MAX_INLINE_DEPTH {
+                        return Err(*span);
+                    }
+                    let mut buf = [0 as Id; crate::ir::MAX_ARGS];
+                    let inner: Vec<Id> = args.resolve(frame, &mut buf).to_vec();
+                    self.depth += 1;
+                    let body = self.block(&callee.body, &inner, true);
+                    self.depth -= 1;
+                    out.extend(body?);
+                }
+                Node::While { cond, body, span } => out.push(Stmt::While {
+                    cond: self.lit(cond, frame, *span)?,
+                    body: self.block(body, frame, false)?,
+                }),
+                Node::If {
+                    arms,
+                    otherwise,
+                    span,
+                } if arms.len() == 1 => out.push(Stmt::If {
+                    cond: self.lit(&arms[0].0, frame, *span)?,
+                    then: self.block(&arms[0].1, frame, false)?,
+                    otherwise: self.block(otherwise, frame, false)?,
+                }),
+                Node::Hole { .. } => out.push(Stmt::Hole(prog::HoleKind::Block)),
+                Node::Skip { .. } => {}
+                Node::Return { .. } if ends_proc && i + 1 == nodes.len() => {}
+                Node::If { span, .. } | Node::Return { span } => return Err(*span),
+                Node::Checked { node, .. } => {
+                    out.extend(self.block(std::slice::from_ref(&**node), frame, ends_proc)?)
+                }
             }
         }
+        Ok(out)
     }
-    Ok(out)
 }

@@ -136,3 +136,58 @@ fn bad_descriptions_are_refused() {
         assert!(err.contains("error[E0511]"), "{what}: {err}");
     }
 }
+
+const ROOMS: &str = r#"{
+  "env": "minigrid",
+  "eval_seeds": "1..300",
+  "tasks": [
+    {
+      "task": "randomCrossing",
+      "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()"],
+      "actions": ["move()", "turnLeft()", "turnRight()"],
+      "lift": { "name": "crossingGet", "object": "goal", "type": "target" },
+      "timeout": 60
+    },
+    {
+      "task": "multiRoomNoDoor",
+      "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()"],
+      "actions": ["move()", "turnLeft()", "turnRight()"],
+      "uses": ["crossingGet(goal)"],
+      "lambda": 0.5,
+      "timeout": 60
+    },
+    {
+      "task": "multiRoom",
+      "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()", "present(door)"],
+      "actions": ["move()", "turnLeft()", "turnRight()", "toggle(door)"],
+      "start": "multiRoomNoDoor",
+      "lambda": 0.5,
+      "timeout": 60
+    }
+  ]
+}"#;
+
+#[test]
+fn a_later_task_extends_an_earlier_program_with_conditionals() {
+    // multiRoom starts from multiRoomNoDoor's program (its call of crossingGet inlined, its
+    // conditions replayed on multiRoomNoDoor's seeds, where no door is ever in front): the closed
+    // doors of multiRoom are new states there, and the conditionals that open them are
+    // synthesized on demand.
+    let d = scratch("rooms");
+    let file = write(&d, "curriculum.json", ROOMS);
+    let out = d.join("out");
+    let out_s = out.to_string_lossy().to_string();
+    let o = regusc(&["curriculum", &file, "--out", &out_s, "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    for i in 0..3 {
+        assert_eq!(v["tasks"][i]["status"], "solved", "{}", v["tasks"][i]);
+        assert_eq!(v["tasks"][i]["success_rate"], 1.0);
+    }
+    let program = std::fs::read_to_string(out.join("multiRoom.regus")).expect("written");
+    assert!(program.contains("toggle(door);"), "{program}");
+    assert!(
+        !program.contains("crossingGet(goal);"),
+        "inlined: {program}"
+    );
+}

@@ -190,7 +190,7 @@ fn completing_the_papers_clean_house_sketch_gives_fig_5b() {
         .program
         .expect("a sketch compiles with holes allowed");
     let vocab = Vocabulary::new(&ir.declarations, &KAREL);
-    let sketch = synth::sketch_from_ir(&ir.body, &vocab).expect("a sketch of loops and holes");
+    let sketch = synth::sketch_from_ir(&ir, &vocab).expect("a sketch of loops and holes");
     let cfg = Config {
         sketch: Some(sketch),
         ..config()
@@ -217,7 +217,7 @@ fn closing_loops_that_would_end_completes_the_general_seeder_sketch() {
     );
     let ir = s.compile(id).program.expect("a sketch");
     let vocab = Vocabulary::new(&ir.declarations, &KAREL);
-    let sketch = synth::sketch_from_ir(&ir.body, &vocab).expect("loops and holes");
+    let sketch = synth::sketch_from_ir(&ir, &vocab).expect("loops and holes");
     let mut cfg = regusc::karel::synth::config(Task::Seeder);
     cfg.sketch = Some(sketch);
     cfg.holdout = 300;
@@ -260,7 +260,7 @@ fn the_synthesizers_runs_agree_with_the_interpreter() {
         let id = s.add_path(&f).expect("readable");
         let p = s.compile(id).program.expect("library programs compile");
         let vocab = Vocabulary::new(&p.declarations, &KAREL);
-        let Ok(sk) = synth::sketch_from_ir(&p.body, &vocab) else {
+        let Ok(sk) = synth::sketch_from_ir(&p, &vocab) else {
             continue; // `and`, procedures: not in the synthesizer's language
         };
         let table = Table {
