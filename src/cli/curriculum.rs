@@ -12,6 +12,10 @@ use crate::synth::{self, lift, Vocabulary};
 use serde::Deserialize;
 use serde_json::json;
 use std::path::PathBuf;
+fn t_name(start: &Option<String>) -> &str {
+    start.as_deref().unwrap_or("")
+}
+
 /// How many of the evaluation seeds an earlier task's program is replayed on when a later task
 /// starts from it.
 const REPLAY: usize = 200;
@@ -83,6 +87,12 @@ struct Step {
     lambda: Option<f64>,
     /// Check seeds a solution must also pass inside the completer (`regusc synth --checks`).
     checks: Option<usize>,
+    /// Predicates conditions may test but the abstract state leaves out (the artifact leaves
+    /// `has_key` out of LockedRoom's).
+    #[serde(default)]
+    unobserved: Vec<String>,
+    /// Candidates with more skill calls are not queued (default 20, the artifact's).
+    max_actions: Option<usize>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -244,6 +254,13 @@ where
                 )
             }
         };
+        if let Err(e) = vocab.leave_out(&step.unobserved) {
+            return bad(
+                ctx,
+                format!("{name}: {e}"),
+                "`unobserved` names some of the task's `predicates`",
+            );
+        }
         let mut imports = Vec::new();
         if !a.no_curriculum {
             for call in &step.uses {
@@ -305,12 +322,31 @@ where
                     Ok(mut sk) => {
                         // An earlier task's program: its conditions are those of its own task.
                         if let Some(t) = step.start.as_ref().and_then(|t| D::task_from_name(t)) {
-                            let before = |seed: u64| {
-                                let mut k = D::new(t);
-                                k.reset_seed(seed);
-                                k
+                            let env = |t: D::Task| {
+                                move |seed: u64| {
+                                    let mut k = D::new(t);
+                                    k.reset_seed(seed);
+                                    k
+                                }
                             };
-                            synth::replay(&mut sk, &vocab, eval.clone().take(REPLAY).map(before));
+                            // Where the earlier task's program has been, and where it goes in
+                            // this task (seeds after the evaluation ones) — but a predicate the
+                            // earlier task did not know stays false, as the artifact copies
+                            // abstract states over: those are the situations to handle anew.
+                            let known: Vec<String> = c
+                                .tasks
+                                .iter()
+                                .find(|s| s.task == *t_name(&step.start))
+                                .map(|s| s.predicates.clone())
+                                .unwrap_or_default();
+                            let fresh = vocab.instances_outside(&known);
+                            synth::replay(&mut sk, &vocab, eval.clone().take(REPLAY).map(env(t)));
+                            synth::replay(
+                                &mut sk,
+                                &vocab,
+                                (eval.end..eval.end + REPLAY as u64).map(env(task)),
+                            );
+                            synth::assume_false(&mut sk, fresh);
                         }
                         Some(sk)
                     }
@@ -341,6 +377,9 @@ where
         }
         if let Some(n) = step.checks {
             cfg.checks = n;
+        }
+        if let Some(n) = step.max_actions {
+            cfg.params.max_actions = n;
         }
         cfg.timeout = Some(Duration::from_secs_f64(step.timeout.unwrap_or(120.0)));
         cfg.holdout_start = eval.start;

@@ -41,6 +41,9 @@ pub struct Run {
 pub struct Table<'a> {
     pub instances: &'a [(Id, Args)],
     pub actions: &'a [Action],
+    /// Instances left out of the abstract state (a bit each): usable in conditions, never part of
+    /// an inferred pre- or postcondition.
+    pub unobserved: u64,
 }
 
 impl Table<'_> {
@@ -484,6 +487,10 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                 if self.mode != Mode::Forced {
                     let after = self.table.state(self.domain);
                     rules::action_hoare(pre, post, before, after, self.table.instances.len());
+                    if self.table.unobserved != 0 {
+                        pre.forget(self.table.unobserved);
+                        post.forget(self.table.unobserved);
+                    }
                 }
                 match self.domain.status() {
                     Some(t) => {

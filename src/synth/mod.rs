@@ -178,6 +178,9 @@ pub struct Vocabulary {
     pub actions: Vec<Action>,
     pub inverse: Vec<(u16, u16)>,
     inverse_names: &'static [(&'static str, &'static str)],
+    /// Instances left out of the abstract state, a bit each (the artifact leaves `has_key` out
+    /// of LockedRoom's): conditions may test them, inferred conditions never mention them.
+    pub unobserved: u64,
 }
 
 impl Vocabulary {
@@ -211,6 +214,7 @@ impl Vocabulary {
             actions,
             inverse: Vec::new(),
             inverse_names: info.inverse_skills,
+            unobserved: 0,
         };
         v.index_inverses();
         v
@@ -231,6 +235,28 @@ impl Vocabulary {
 
     /// Keep only the predicate instances and actions named (as written: `present(goal)`,
     /// `turnLeft()`); `Err` names one that is not in the vocabulary.
+    /// The instances whose names are not in `names`, a bit each.
+    pub fn instances_outside(&self, names: &[String]) -> u64 {
+        self.instance_names
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| !names.contains(n))
+            .fold(0, |m, (i, _)| m | 1 << i)
+    }
+
+    /// Leave these predicate instances out of the abstract state.
+    pub fn leave_out(&mut self, predicates: &[String]) -> Result<(), String> {
+        for p in predicates {
+            let i = self
+                .instance_names
+                .iter()
+                .position(|n| n == p)
+                .ok_or_else(|| format!("no predicate instance `{p}` in the task's predicates"))?;
+            self.unobserved |= 1 << i;
+        }
+        Ok(())
+    }
+
     pub fn restrict(
         &self,
         predicates: &[String],
@@ -242,6 +268,7 @@ impl Vocabulary {
             actions: Vec::new(),
             inverse: Vec::new(),
             inverse_names: self.inverse_names,
+            unobserved: 0,
         };
         for p in predicates {
             let i = self
@@ -331,6 +358,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     let table = Table {
         instances: &vocab.instances,
         actions: &vocab.actions,
+        unobserved: vocab.unobserved,
     };
     let mut search_seeds: Vec<u64> = (0..cfg.seeds.max(1) as u64)
         .map(|k| cfg.seed + 1000 * k)
@@ -640,12 +668,37 @@ pub fn replay<D: Domain + Clone>(
     let table = Table {
         instances: &vocab.instances,
         actions: &vocab.actions,
+        unobserved: vocab.unobserved,
     };
     let mut steps = 0;
     for mut d in starts {
         steps += exec::run(program, &mut d, &table, exec::Mode::Record).skills;
     }
     steps
+}
+
+/// Make the instances of `mask` known false in every call's pre- and postcondition that is not ⊥.
+pub fn assume_false(program: &mut [Stmt], mask: u64) {
+    for s in program {
+        match s {
+            Stmt::Act { pre, post, .. } => {
+                for c in [pre, post] {
+                    if !c.bottom {
+                        c.known |= mask;
+                        c.value &= !mask;
+                    }
+                }
+            }
+            Stmt::While { body, .. } => assume_false(body, mask),
+            Stmt::If {
+                then, otherwise, ..
+            } => {
+                assume_false(then, mask);
+                assume_false(otherwise, mask);
+            }
+            Stmt::Hole(_) => {}
+        }
+    }
 }
 
 /// Calls nest at most this deep in a sketch (as in the interpreter).

@@ -48,6 +48,12 @@ impl Abs {
     }
 
     /// Does the state (a bit per instance) satisfy this condition? ⊥ admits no state.
+    /// Make the instances of `mask` unknown.
+    pub fn forget(&mut self, mask: u64) {
+        self.known &= !mask;
+        self.value &= !mask;
+    }
+
     pub fn admits(self, state: u64) -> bool {
         !self.bottom && (state ^ self.value) & self.known == 0
     }

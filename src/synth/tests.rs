@@ -74,6 +74,7 @@ fn run(v: &Vocabulary, p: &mut [Stmt]) -> exec::Run {
     let table = Table {
         instances: &v.instances,
         actions: &v.actions,
+        unobserved: 0,
     };
     exec::run(p, &mut room(), &table, Mode::Infer)
 }
@@ -316,6 +317,7 @@ fn a_library_procedure_runs_as_one_action() {
     let table = Table {
         instances: &v.instances,
         actions: &v.actions,
+        unobserved: 0,
     };
     // In the room's corner facing east, a wall on the right: after turning around, the wall is on
     // the left, and the call took two skills of the caller's fuel.
@@ -352,6 +354,7 @@ fn a_run_knows_whether_its_goal_was_reached_inside_a_loop() {
     let table = Table {
         instances: &v.instances,
         actions: &v.actions,
+        unobserved: 0,
     };
     let start = || {
         let mut k = Karel::new(Task::FourCorners);
@@ -380,4 +383,35 @@ fn a_run_knows_whether_its_goal_was_reached_inside_a_loop() {
     let r = exec::run(&mut looped, &mut start(), &table, Mode::Forced);
     assert_eq!(r.stop, Stop::Done(crate::domain::Termination::Goal));
     assert!(r.done_in_loop);
+}
+
+#[test]
+fn unobserved_predicates_stay_out_of_inferred_conditions_and_new_ones_start_false() {
+    let v = vocab();
+    let front = inst(&v, "frontIsClear()");
+    let marker = inst(&v, "present(marker)");
+    let table = Table {
+        instances: &v.instances,
+        actions: &v.actions,
+        unobserved: 1 << front,
+    };
+    let mut p = vec![act(action(&v, "move()"))];
+    exec::run(&mut p, &mut room(), &table, Mode::Infer);
+    let Stmt::Act { pre, .. } = p[0] else {
+        panic!("an action")
+    };
+    assert!(!pre.bottom);
+    assert_eq!(pre.known & 1 << front, 0, "frontIsClear() is left out");
+    assert_ne!(pre.known & 1 << marker, 0, "present(marker) is in");
+    // A predicate an earlier task never knew is assumed false where it starts from.
+    let mut q = p.clone();
+    super::assume_false(&mut q, 1 << front);
+    let Stmt::Act { pre, post, .. } = q[0] else {
+        panic!("an action")
+    };
+    for c in [pre, post] {
+        assert_ne!(c.known & 1 << front, 0);
+        assert_eq!(c.value & 1 << front, 0);
+    }
+    assert_eq!(v.instances_outside(&v.instance_names[1..]), 1);
 }

@@ -261,11 +261,12 @@ fn the_synthesizers_runs_agree_with_the_interpreter() {
         let p = s.compile(id).program.expect("library programs compile");
         let vocab = Vocabulary::new(&p.declarations, &KAREL);
         let Ok(sk) = synth::sketch_from_ir(&p, &vocab) else {
-            continue; // `and`, procedures: not in the synthesizer's language
+            continue; // `and`, `return`s: not in the synthesizer's language
         };
         let table = Table {
             instances: &vocab.instances,
             actions: &vocab.actions,
+            unobserved: 0,
         };
         for seed in 0..50 {
             let mut a = Karel::new(task);
@@ -412,4 +413,25 @@ fn a_later_stage_without_pops_gives_the_search_back_to_the_sub_goal() {
     let r = run_synth(Task::FourCorners, &stuck);
     assert!(r.source.is_none());
     assert!(r.counters.programs > 0);
+}
+
+#[test]
+fn a_starting_program_has_its_procedure_calls_inlined() {
+    let mut s = Session::with_env("karel");
+    let id = s.add_source("empty.regus", "");
+    let decls = s.compile(id).program.expect("empty program").declarations;
+    let vocab = Vocabulary::new(&decls, &KAREL);
+    let called = compile(
+        "def along() { while (frontIsClear()) { move(); } return; }\n\
+         along(); turnLeft(); along();\n",
+    );
+    let written = compile(
+        "while (frontIsClear()) { move(); }\nturnLeft();\nwhile (frontIsClear()) { move(); }\n",
+    );
+    let a = synth::sketch_from_ir(&called, &vocab).expect("inlined");
+    let b = synth::sketch_from_ir(&written, &vocab).expect("plain");
+    assert_eq!(a, b);
+    // A `return` that does not end its procedure cannot be inlined.
+    let early = compile("def f() { if (present(marker)) { return; } move(); }\nf();\n");
+    assert!(synth::sketch_from_ir(&early, &vocab).is_err());
 }
