@@ -17,24 +17,19 @@ fn scratch(name: &str) -> std::path::PathBuf {
     crate::support::scratch("curriculum", name)
 }
 
-const CROSSING: &str = r#"{
-  "env": "minigrid",
-  "eval_seeds": "1..300",
-  "tasks": [
-    {
-      "task": "randomCrossing",
-      "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()"],
-      "actions": ["move()", "turnLeft()", "turnRight()"],
-      "lift": { "name": "crossingGet", "object": "goal", "type": "target" },
-      "timeout": 60
-    }
-  ]
-}"#;
-
-#[test]
-fn a_solution_becomes_a_typed_library_skill_and_reruns_resume() {
-    let d = scratch("crossing");
-    let file = write(&d, "curriculum.json", CROSSING);
+/// Run the curriculum `description` in a fresh scratch folder: (the folder, the description's
+/// path, the output folder, the JSON report).
+fn synthesize(
+    name: &str,
+    description: &str,
+) -> (
+    std::path::PathBuf,
+    String,
+    std::path::PathBuf,
+    serde_json::Value,
+) {
+    let d = scratch(name);
+    let file = write(&d, "curriculum.json", description);
     let out = d.join("out");
     let out_s = out.display().to_string();
     let o = regusc(&["curriculum", &file, "--out", &out_s, "--format", "json"]);
@@ -44,7 +39,34 @@ fn a_solution_becomes_a_typed_library_skill_and_reruns_resume() {
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let v = serde_json::from_slice(&o.stdout).expect("JSON");
+    (d, file, out, v)
+}
+
+/// The first task of the curriculum, as both descriptions here write it.
+macro_rules! crossing_task {
+    () => {
+        r#"
+    {
+      "task": "randomCrossing",
+      "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()"],
+      "actions": ["move()", "turnLeft()", "turnRight()"],
+      "lift": { "name": "crossingGet", "object": "goal", "type": "target" },
+      "timeout": 60
+    }"#
+    };
+}
+
+const CROSSING: &str = concat!(
+    r#"{ "env": "minigrid", "eval_seeds": "1..300", "tasks": ["#,
+    crossing_task!(),
+    "] }"
+);
+
+#[test]
+fn a_solution_becomes_a_typed_library_skill_and_reruns_resume() {
+    let (d, file, out, v) = synthesize("crossing", CROSSING);
+    let out_s = out.display().to_string();
     assert_eq!(v["tasks"][0]["status"], "solved");
     assert_eq!(v["tasks"][0]["success_rate"], 1.0);
     // The program, and the skill lifted from it: the goal became a `target` parameter.
@@ -137,17 +159,10 @@ fn bad_descriptions_are_refused() {
     }
 }
 
-const ROOMS: &str = r#"{
-  "env": "minigrid",
-  "eval_seeds": "1..300",
-  "tasks": [
-    {
-      "task": "randomCrossing",
-      "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()"],
-      "actions": ["move()", "turnLeft()", "turnRight()"],
-      "lift": { "name": "crossingGet", "object": "goal", "type": "target" },
-      "timeout": 60
-    },
+const ROOMS: &str = concat!(
+    r#"{ "env": "minigrid", "eval_seeds": "1..300", "tasks": ["#,
+    crossing_task!(),
+    r#",
     {
       "task": "multiRoomNoDoor",
       "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()"],
@@ -165,7 +180,8 @@ const ROOMS: &str = r#"{
       "timeout": 60
     }
   ]
-}"#;
+}"#
+);
 
 #[test]
 fn a_later_task_extends_an_earlier_program_with_conditionals() {
@@ -173,13 +189,7 @@ fn a_later_task_extends_an_earlier_program_with_conditionals() {
     // conditions replayed on multiRoomNoDoor's seeds, where no door is ever in front): the closed
     // doors of multiRoom are new states there, and the conditionals that open them are
     // synthesized on demand.
-    let d = scratch("rooms");
-    let file = write(&d, "curriculum.json", ROOMS);
-    let out = d.join("out");
-    let out_s = out.to_string_lossy().to_string();
-    let o = regusc(&["curriculum", &file, "--out", &out_s, "--format", "json"]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let (_, _, out, v) = synthesize("rooms", ROOMS);
     for i in 0..3 {
         assert_eq!(v["tasks"][i]["status"], "solved", "{}", v["tasks"][i]);
         assert_eq!(v["tasks"][i]["success_rate"], 1.0);
