@@ -93,6 +93,9 @@ struct Step {
     unobserved: Vec<String>,
     /// Candidates with more skill calls are not queued (default 20, the artifact's).
     max_actions: Option<usize>,
+    /// Conditionals on demand may also go before the `if`s that precede the call (the
+    /// artifact's case 1; default false).
+    branch_before_ifs: Option<bool>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -380,6 +383,9 @@ where
         }
         if let Some(n) = step.max_actions {
             cfg.params.max_actions = n;
+        }
+        if let Some(on) = step.branch_before_ifs {
+            cfg.params.branch_before_ifs = on;
         }
         cfg.timeout = Some(Duration::from_secs_f64(step.timeout.unwrap_or(120.0)));
         cfg.holdout_start = eval.start;

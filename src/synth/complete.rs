@@ -64,6 +64,9 @@ pub struct Params {
     /// program. `None`: the artifact's way, where a sub-goal commits the search to the first
     /// program that reaches it.
     pub stage_pops: Option<usize>,
+    /// ACTION-LAZYBRANCH may also put the branch before the run of `if`s that precedes the call,
+    /// up to the enclosing loop body (the artifact's case 1), so that it can merge further on.
+    pub branch_before_ifs: bool,
     /// A sub-goal counts only where a statement outside every loop reaches it, so that the
     /// program's parts run one after the other, as the paper's doorKey program does (a loop that
     /// reached it would go on where the next part should begin). Off: the artifact's way.
@@ -96,6 +99,7 @@ impl Default for Params {
             max_structures: 3,
             stage_pops: None,
             subgoal_top_level: false,
+            branch_before_ifs: false,
         }
     }
 }
@@ -307,7 +311,9 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                     let parent = c.runs.as_deref();
                     let evaluated: Vec<(Verdict<D>, Counters)> = children
                         .into_iter()
-                        .map(|(prog, search)| s.evaluate(prog, search, parent))
+                        .map(|(prog, search, resumable)| {
+                            s.evaluate(prog, search, parent.filter(|_| resumable))
+                        })
                         .collect();
                     for e in evaluated {
                         if let Some(found) = s.consider_evaluated(e) {
@@ -647,7 +653,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     }
 
     /// The children of a popped candidate.
-    fn expand(&mut self, c: &Cand<D>, rng: &mut ChaCha8Rng) -> Vec<(Vec<Stmt>, usize)> {
+    /// The children of a popped candidate, each with whether its runs may go on from the
+    /// candidate's (it differs from the candidate where the candidate's run paused).
+    fn expand(&mut self, c: &Cand<D>, rng: &mut ChaCha8Rng) -> Vec<(Vec<Stmt>, usize, bool)> {
         match &c.stop {
             Stop::Hole {
                 path,
@@ -657,13 +665,27 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             } => self
                 .fill(&c.prog, path, *kind, *exits_loop, rng)
                 .into_iter()
-                .map(|p| (p, c.search))
+                .map(|p| (p, c.search, true))
                 .collect(),
-            Stop::Breakpoint { path, state } => self
-                .branch(&c.prog, path, *state, rng)
-                .into_iter()
-                .map(|p| (p, c.search))
-                .collect(),
+            Stop::Breakpoint { path, state } => {
+                let mut out: Vec<(Vec<Stmt>, usize, bool)> = self
+                    .branch(&c.prog, path, *state, rng)
+                    .into_iter()
+                    .map(|p| (p, c.search, true))
+                    .collect();
+                if self.params.branch_before_ifs {
+                    let n = self.env.table.instances.len();
+                    let actions = self.actions(None, rng);
+                    for at in rules::lazybranch_points(&c.prog, path) {
+                        out.extend(
+                            rules::action_lazybranch_at(&c.prog, path, &at, *state, n, &actions)
+                                .into_iter()
+                                .map(|p| (p, c.search, false)),
+                        );
+                    }
+                }
+                out
+            }
             Stop::Done(_) => Vec::new(),
         }
     }

@@ -84,6 +84,83 @@ pub fn action_lazybranch(
     out
 }
 
+/// Where else ACTION-LAZYBRANCH may put the branch for the call at `path` (the artifact's case 1:
+/// "or before any run of IFs that precedes it"): before each `if` of the run right before the
+/// call, and, when only `if`s precede the call in a branch, before that branch's `if` and the run
+/// before it, up to the enclosing loop body. Nearest first; the call's own place is not listed.
+pub fn lazybranch_points(prog: &[Stmt], path: &Path) -> Vec<Path> {
+    let mut out = Vec::new();
+    let mut probe = prog.to_vec();
+    let mut at = path.clone();
+    while let Some(&(i, _)) = at.last() {
+        let parent = at[..at.len() - 1].to_vec();
+        let Some((block, _)) = prog::block_at(&mut probe, &at) else {
+            break;
+        };
+        let mut j = i as usize;
+        while j > 0 && matches!(block.get(j - 1), Some(Stmt::If { .. })) {
+            j -= 1;
+            let mut p = parent.clone();
+            p.push((j as u16, 0));
+            out.push(p);
+        }
+        // Only `if`s before it in a branch: the branch's `if` is the next place up.
+        if j > 0 || parent.is_empty() {
+            break;
+        }
+        let Some(Stmt::If { .. }) = prog::stmt_at(&mut probe, &parent) else {
+            break;
+        };
+        let (k, _) = parent[parent.len() - 1];
+        let mut up = parent[..parent.len() - 1].to_vec();
+        up.push((k, 0));
+        out.push(up.clone());
+        at = up;
+    }
+    out
+}
+
+/// [`action_lazybranch`] at another place `at` (one of [`lazybranch_points`]), guarded by the
+/// literals of the breakpoint at the call on `path`; every action may start the branch.
+pub fn action_lazybranch_at(
+    prog: &[Stmt],
+    path: &Path,
+    at: &Path,
+    state: u64,
+    n: usize,
+    actions: &[u16],
+) -> Vec<Vec<Stmt>> {
+    let mut base = prog.to_vec();
+    let Some(Stmt::Act { pre, .. }) = prog::stmt_at(&mut base, path).cloned() else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for lit in branch_literals(pre, state, n) {
+        for &a in actions {
+            let mut child = prog.to_vec();
+            if let Some((block, i)) = prog::block_at(&mut child, at) {
+                block.insert(
+                    i,
+                    Stmt::If {
+                        cond: lit,
+                        then: vec![
+                            Stmt::Act {
+                                action: a,
+                                pre: Abs::BOTTOM,
+                                post: Abs::BOTTOM,
+                            },
+                            Stmt::Hole(HoleKind::Branch),
+                        ],
+                        otherwise: Vec::new(),
+                    },
+                );
+                out.push(child);
+            }
+        }
+    }
+    out
+}
+
 /// IF-ERASE: a branch before the call at `path` that would start with the same call is no branch
 /// at all; the call's precondition is widened to admit `state` instead.
 pub fn if_erase(prog: &[Stmt], path: &Path, state: u64, n: usize) -> Option<Vec<Stmt>> {
@@ -159,6 +236,53 @@ mod tests {
         inst: 0,
         negated: true,
     };
+
+    #[test]
+    fn a_branch_may_go_before_the_ifs_that_precede_the_call_up_to_the_loop_body() {
+        let general = Abs {
+            bottom: false,
+            known: 0,
+            value: 0,
+        };
+        let branch = |body: Vec<Stmt>| Stmt::If {
+            cond: COND,
+            then: body,
+            otherwise: vec![],
+        };
+        // while (c) { if (a) { turnLeft } if (b) { put } move }: the breakpoint is `put`.
+        let prog = vec![Stmt::While {
+            cond: COND,
+            body: vec![
+                branch(vec![act(1, general)]),
+                branch(vec![act(4, general)]),
+                act(0, general),
+            ],
+        }];
+        let call = vec![(0, 0), (1, 0), (0, 0)];
+        assert_eq!(
+            lazybranch_points(&prog, &call),
+            vec![vec![(0, 0), (1, 0)], vec![(0, 0), (0, 0)]]
+        );
+        // A skill before the call in its branch: only the call's own place.
+        let prog = vec![Stmt::While {
+            cond: COND,
+            body: vec![branch(vec![act(1, general), act(4, general)])],
+        }];
+        assert!(lazybranch_points(&prog, &vec![(0, 0), (0, 0), (1, 0)]).is_empty());
+        // The branch goes in at the place asked for, guarded by the breakpoint's literals.
+        let prog = vec![
+            branch(vec![act(1, general)]),
+            Stmt::Act {
+                action: 4,
+                pre: Abs::of_state(0b00, 2),
+                post: general,
+            },
+        ];
+        let kids = action_lazybranch_at(&prog, &vec![(1, 0)], &vec![(0, 0)], 0b01, 2, &[2]);
+        assert_eq!(kids.len(), 1);
+        assert!(matches!(&kids[0][0], Stmt::If { cond, then, .. }
+            if cond.inst == 0 && !cond.negated && then.len() == 2));
+    }
 
     #[test]
     fn if_merge_joins_at_the_first_matching_call() {
