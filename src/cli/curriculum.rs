@@ -96,6 +96,19 @@ struct Step {
     /// Conditionals on demand may also go before the `if`s that precede the call (the
     /// artifact's case 1; default false).
     branch_before_ifs: Option<bool>,
+    /// Later uses the solution must serve too (the artifact's post-conditions): with its
+    /// `lift` object replaced by `object`, it must end facing that object (or at `task`'s goal)
+    /// on `seeds` of `task`, never out of fuel.
+    #[serde(default)]
+    also: Vec<Also>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct Also {
+    task: String,
+    object: String,
+    seeds: String,
 }
 
 #[derive(Deserialize, Debug)]
@@ -161,9 +174,10 @@ fn bad(ctx: &Ctx, msg: String, hint: &str) -> u8 {
     2
 }
 
-fn run_curriculum<D: Env + Sync>(ctx: &Ctx, a: &CurriculumArgs, c: &Curriculum) -> u8
+fn run_curriculum<D: Env + Sync + 'static>(ctx: &Ctx, a: &CurriculumArgs, c: &Curriculum) -> u8
 where
     D::State: Clone + Send + Sync,
+    D::Task: 'static,
 {
     let Some(eval) = super::run::parse_seeds(&c.eval_seeds) else {
         return bad(
@@ -386,6 +400,56 @@ where
         }
         if let Some(on) = step.branch_before_ifs {
             cfg.params.branch_before_ifs = on;
+        }
+        if !step.also.is_empty() {
+            let Some(lift) = step.lift.as_ref() else {
+                return bad(
+                    ctx,
+                    format!("{name}: `also` needs a `lift` object to replace"),
+                    "write `lift` with the object the solution is about",
+                );
+            };
+            let mut uses = Vec::new();
+            for also in &step.also {
+                let (Some(t), Some(seeds)) = (
+                    D::task_from_name(&also.task),
+                    super::run::parse_seeds(&also.seeds),
+                ) else {
+                    return bad(
+                        ctx,
+                        format!("{name}: `also` names a task or seeds that do not exist"),
+                        "`also` entries are `{\"task\": T, \"object\": O, \"seeds\": \"A..B\"}`",
+                    );
+                };
+                uses.push((t, also.object.clone(), seeds));
+            }
+            let from = format!("({})", lift.object);
+            let lib = out.clone();
+            let env_name = info.name;
+            cfg.accept = Some(synth::Accept(std::sync::Arc::new(move |source: &str| {
+                uses.iter().all(|(t, object, seeds)| {
+                    let text = format!(
+                        "{}\n@pre(present({object}))\nturnLeft();\n",
+                        source.replace(&from, &format!("({object})"))
+                    );
+                    let mut s = Session::with_env(env_name);
+                    s.options.keep_annotations = true;
+                    s.loader.lib_dirs = vec![lib.clone()];
+                    let id = s.add_source("<also>", text);
+                    let Some(p) = s.compile(id).program else {
+                        return false;
+                    };
+                    seeds.clone().all(|seed| {
+                        let mut d = D::new(*t);
+                        d.reset_seed(seed);
+                        let o = crate::eval::run(&p, &mut d, crate::eval::Limits::default());
+                        matches!(
+                            o.terminated_by,
+                            crate::domain::Termination::End | crate::domain::Termination::Goal
+                        )
+                    })
+                })
+            })));
         }
         cfg.timeout = Some(Duration::from_secs_f64(step.timeout.unwrap_or(120.0)));
         cfg.holdout_start = eval.start;

@@ -258,6 +258,7 @@ where
             UctArg::Mean => synth::mcts::UctValue::Mean,
         },
         cancel: Some(interrupt_flag()),
+        accept: None,
         imports: Vec::new(),
     };
     let make = |seed: u64| {

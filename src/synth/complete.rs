@@ -104,6 +104,9 @@ impl Default for Params {
     }
 }
 
+/// A last word on a solution (`Env::accept`).
+pub type AcceptFn<'a> = dyn Fn(&[Stmt]) -> bool + Sync + 'a;
+
 /// The environments of the search: one initial state per search seed.
 pub struct Env<'a, D> {
     pub starts: &'a [D],
@@ -117,6 +120,9 @@ pub struct Env<'a, D> {
     /// moves on to the next goal, or as the solution); the first that fails joins the search
     /// seeds instead. Empty: the artifact's way.
     pub checks: &'a [D],
+    /// A last word on a program that reaches the task's goal everywhere: `false` rejects it and
+    /// the search goes on (the artifact's post-conditions on a task's program, §1.5).
+    pub accept: Option<&'a AcceptFn<'a>>,
 }
 
 impl Counters {
@@ -424,6 +430,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                         self.starts.push(self.staged(&d));
                         self.base.push(d);
                         pending.push((prog, self.starts.len() - 1));
+                        continue;
+                    }
+                    if self.last && self.env.accept.is_some_and(|f| !f(&prog)) {
                         continue;
                     }
                     self.note_best(&prog, mean);

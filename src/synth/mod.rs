@@ -80,6 +80,9 @@ pub struct Config {
     pub uct: UctValue,
     /// Raised by another thread (Ctrl-C) to stop the search; the best program so far is returned.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// A last word on a solution, as ReGuS source without annotations: `false` rejects it and the
+    /// search goes on (the curriculum's `also`: the skill must serve later tasks too).
+    pub accept: Option<Accept>,
     /// Library modules the program imports (curriculum skills offered as actions).
     pub imports: Vec<String>,
 }
@@ -118,8 +121,19 @@ impl Default for Config {
             cp: 0.2,
             uct: UctValue::Best,
             cancel: None,
+            accept: None,
             imports: Vec::new(),
         }
+    }
+}
+
+/// A predicate on solutions (`Config::accept`).
+#[derive(Clone)]
+pub struct Accept(pub Arc<dyn Fn(&str) -> bool + Send + Sync>);
+
+impl std::fmt::Debug for Accept {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Accept(..)")
     }
 }
 
@@ -383,6 +397,14 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         result.rounds = round + 1;
         let starts: Vec<D> = search_seeds.iter().map(|&s| make(s)).collect();
         let checks: Vec<D> = cfg.check_seeds().map(make).collect();
+        let accept = cfg.accept.as_ref().map(|a| {
+            let names = &names;
+            move |p: &[Stmt]| {
+                let mut p = p.to_vec();
+                prog::strip_holes(&mut p);
+                (a.0)(&render(names, &p, info, &cfg.imports, false))
+            }
+        });
         let goal = starts.first().map_or(1.0, Domain::goal_reward);
         let mut goals: Vec<f64> = cfg
             .sub_goals
@@ -397,6 +419,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             goals: &goals,
             inverse: &vocab.inverse,
             checks: &checks,
+            accept: accept.as_ref().map(|f| f as &complete::AcceptFn),
         };
         let before = result.rollouts;
         let mut report = |p: &Progress| {

@@ -17,11 +17,25 @@ fn scratch(name: &str) -> std::path::PathBuf {
     crate::support::scratch("curriculum", name)
 }
 
-/// Run the curriculum `description` in a fresh scratch folder: (the folder, the description's
-/// path, the output folder, the JSON report).
+/// Run the curriculum `description` in a fresh scratch folder, expecting every task solved:
+/// (the folder, the description's path, the output folder, the JSON report).
 fn synthesize(
     name: &str,
     description: &str,
+) -> (
+    std::path::PathBuf,
+    String,
+    std::path::PathBuf,
+    serde_json::Value,
+) {
+    synthesize_exiting(name, description, 0)
+}
+
+/// [`synthesize`], with the exit code expected (1: a task was not solved).
+fn synthesize_exiting(
+    name: &str,
+    description: &str,
+    code: i32,
 ) -> (
     std::path::PathBuf,
     String,
@@ -35,7 +49,7 @@ fn synthesize(
     let o = regusc(&["curriculum", &file, "--out", &out_s, "--format", "json"]);
     assert_eq!(
         o.status.code(),
-        Some(0),
+        Some(code),
         "{}",
         String::from_utf8_lossy(&o.stderr)
     );
@@ -200,4 +214,22 @@ fn a_later_task_extends_an_earlier_program_with_conditionals() {
         !program.contains("crossingGet(goal);"),
         "inlined: {program}"
     );
+}
+
+#[test]
+fn also_rejects_a_solution_that_does_not_serve_a_later_use() {
+    // randomCrossing's solution must also find `o` when `goal` is replaced by it: for the goal
+    // itself it does; there is no ball in the crossing, so nothing can pass that.
+    let with = |object: &str| {
+        CROSSING.replace(
+            r#""timeout": 60"#,
+            &format!(
+                r#""timeout": 5, "also": [{{"task": "randomCrossing", "object": "{object}", "seeds": "1..20"}}]"#
+            ),
+        )
+    };
+    let (_, _, _, v) = synthesize("also-goal", &with("goal"));
+    assert_eq!(v["tasks"][0]["status"], "solved", "{}", v["tasks"][0]);
+    let (_, _, _, v) = synthesize_exiting("also-ball", &with("ball"), 1);
+    assert_eq!(v["tasks"][0]["status"], "unsolved", "{}", v["tasks"][0]);
 }
