@@ -48,40 +48,11 @@ pub fn action_lazybranch(
     actions: &[u16],
 ) -> Vec<Vec<Stmt>> {
     let mut base = prog.to_vec();
-    let Some(Stmt::Act {
-        action: at, pre, ..
-    }) = prog::stmt_at(&mut base, path).cloned()
-    else {
+    let Some(Stmt::Act { action: at, .. }) = prog::stmt_at(&mut base, path).cloned() else {
         return Vec::new();
     };
-    let mut out = Vec::new();
-    for lit in branch_literals(pre, state, n) {
-        for &a in actions {
-            if a == at {
-                continue;
-            }
-            let mut child = prog.to_vec();
-            if let Some((block, i)) = prog::block_at(&mut child, path) {
-                block.insert(
-                    i,
-                    Stmt::If {
-                        cond: lit,
-                        then: vec![
-                            Stmt::Act {
-                                action: a,
-                                pre: Abs::BOTTOM,
-                                post: Abs::BOTTOM,
-                            },
-                            Stmt::Hole(HoleKind::Branch),
-                        ],
-                        otherwise: Vec::new(),
-                    },
-                );
-                out.push(child);
-            }
-        }
-    }
-    out
+    let others: Vec<u16> = actions.iter().copied().filter(|&a| a != at).collect();
+    action_lazybranch_at(prog, path, path, state, n, &others)
 }
 
 /// Where else ACTION-LAZYBRANCH may put the branch for the call at `path` (the artifact's case 1:
@@ -120,8 +91,9 @@ pub fn lazybranch_points(prog: &[Stmt], path: &Path) -> Vec<Path> {
     out
 }
 
-/// [`action_lazybranch`] at another place `at` (one of [`lazybranch_points`]), guarded by the
-/// literals of the breakpoint at the call on `path`; every action may start the branch.
+/// ACTION-LAZYBRANCH at the place `at` (the call's own, or one of [`lazybranch_points`]):
+/// `if (ℓ) { a; ?? }` for every literal ℓ of the breakpoint at the call on `path` and every
+/// action `a` of `actions`.
 pub fn action_lazybranch_at(
     prog: &[Stmt],
     path: &Path,
