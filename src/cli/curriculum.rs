@@ -12,15 +12,11 @@ use crate::synth::{self, lift, Vocabulary};
 use serde::Deserialize;
 use serde_json::json;
 use std::path::PathBuf;
-fn t_name(start: &Option<String>) -> &str {
-    start.as_deref().unwrap_or("")
-}
-
-/// How many of the evaluation seeds an earlier task's program is replayed on when a later task
-/// starts from it.
-const REPLAY: usize = 200;
-
 use std::time::{Duration, Instant};
+
+/// How many seeds an earlier task's program is replayed on, in its task and in the one that starts
+/// from it.
+const REPLAY: usize = 200;
 
 #[derive(clap::Args, Debug)]
 pub struct CurriculumArgs {
@@ -338,14 +334,10 @@ where
                 match synth::sketch_from_ir(&p, &vocab) {
                     Ok(mut sk) => {
                         // An earlier task's program: its conditions are those of its own task.
-                        if let Some(t) = step.start.as_ref().and_then(|t| D::task_from_name(t)) {
-                            let env = |t: D::Task| {
-                                move |seed: u64| {
-                                    let mut k = D::new(t);
-                                    k.reset_seed(seed);
-                                    k
-                                }
-                            };
+                        let earlier = step.start.as_ref().and_then(|s| {
+                            D::task_from_name(s).map(|t| (s, t))
+                        });
+                        if let Some((start, t)) = earlier {
                             // Where the earlier task's program has been, and where it goes in
                             // this task (seeds after the evaluation ones) — but a predicate the
                             // earlier task did not know stays false, as the artifact copies
@@ -353,16 +345,15 @@ where
                             let known: Vec<String> = c
                                 .tasks
                                 .iter()
-                                .find(|s| s.task == *t_name(&step.start))
+                                .find(|s| s.task == *start)
                                 .map(|s| s.predicates.clone())
                                 .unwrap_or_default();
                             let fresh = vocab.instances_outside(&known);
-                            synth::replay(&mut sk, &vocab, eval.clone().take(REPLAY).map(env(t)));
-                            synth::replay(
-                                &mut sk,
-                                &vocab,
-                                (eval.end..eval.end + REPLAY as u64).map(env(task)),
-                            );
+                            let before = eval.clone().take(REPLAY).map(|s| D::at_seed(t, s));
+                            synth::replay(&mut sk, &vocab, before);
+                            let here = (eval.end..eval.end + REPLAY as u64)
+                                .map(|s| D::at_seed(task, s));
+                            synth::replay(&mut sk, &vocab, here);
                             synth::assume_false(&mut sk, fresh);
                         }
                         Some(sk)
@@ -409,7 +400,7 @@ where
                     "write `lift` with the object the solution is about",
                 );
             };
-            let mut uses = Vec::new();
+            let mut later = Vec::new();
             for also in &step.also {
                 let (Some(t), Some(seeds)) = (
                     D::task_from_name(&also.task),
@@ -421,13 +412,13 @@ where
                         "`also` entries are `{\"task\": T, \"object\": O, \"seeds\": \"A..B\"}`",
                     );
                 };
-                uses.push((t, also.object.clone(), seeds));
+                later.push((t, also.object.clone(), seeds));
             }
             let from = format!("({})", lift.object);
             let lib = out.clone();
             let env_name = info.name;
             cfg.accept = Some(synth::Accept(std::sync::Arc::new(move |source: &str| {
-                uses.iter().all(|(t, object, seeds)| {
+                later.iter().all(|(t, object, seeds)| {
                     let text = format!(
                         "{}\n@pre(present({object}))\nturnLeft();\n",
                         source.replace(&from, &format!("({object})"))
@@ -440,8 +431,7 @@ where
                         return false;
                     };
                     seeds.clone().all(|seed| {
-                        let mut d = D::new(*t);
-                        d.reset_seed(seed);
+                        let mut d = D::at_seed(*t, seed);
                         let o = crate::eval::run(&p, &mut d, crate::eval::Limits::default());
                         matches!(
                             o.terminated_by,
@@ -456,11 +446,7 @@ where
         cfg.holdout = eval.end.saturating_sub(eval.start);
         cfg.sketch = sketch;
         cfg.imports = imports;
-        let make = |seed: u64| {
-            let mut k = D::new(task);
-            k.reset_seed(seed);
-            k
-        };
+        let make = |seed: u64| D::at_seed(task, seed);
         if a.format == Format::Human {
             errln!("{name}: synthesizing ...");
         }

@@ -21,6 +21,12 @@ where
     fn task_name(t: Self::Task) -> &'static str;
     fn task_from_name(name: &str) -> Option<Self::Task>;
     fn new(task: Self::Task) -> Self;
+    /// The initial state of `task` for `seed`.
+    fn at_seed(task: Self::Task, seed: u64) -> Self {
+        let mut d = Self::new(task);
+        d.reset_seed(seed);
+        d
+    }
 
     /// A seeded initial state as a world file (without the comment line).
     fn world_text(task: Self::Task, seed: u64) -> String;

@@ -66,19 +66,19 @@ pub struct SynthArgs {
     pub close_exiting_loops: Option<bool>,
     /// A program must also reach each goal (doorKey: the key, then the target) on this many more
     /// seeds before it counts; the first that fails joins the search seeds and the search goes on
-    /// (default 0, the artifact's way; doorKey 100).
+    /// (default 50 for the Karel tasks but harvester and doorKey; 0 is the artifact's way).
     #[arg(long, value_name = "N")]
     pub checks: Option<usize>,
     /// Let a later stage give the search back to the sub-goal's queue after this many pops
-    /// without reaching its goal (default: never, the artifact's way; doorKey 1500).
+    /// without reaching its goal (default: never, the artifact's way).
     #[arg(long, value_name = "N")]
     pub stage_pops: Option<usize>,
     /// Sketches put a unit hole, one skill call, before every loop: the artifact's `set_unit`,
-    /// asked for doorKey and lost to a bug in its settings (default false; doorKey true).
+    /// asked for doorKey and lost to a bug in its settings (default false).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub unit_holes: Option<bool>,
     /// A sub-goal counts only where a statement outside every loop reaches it (default false, the
-    /// artifact's way; doorKey true).
+    /// artifact's way).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub subgoal_top_level: Option<bool>,
     /// Run every candidate from the start, as the artifact does, instead of going on from where
@@ -261,11 +261,7 @@ where
         accept: None,
         imports: Vec::new(),
     };
-    let make = |seed: u64| {
-        let mut k = D::new(task);
-        k.reset_seed(seed);
-        k
-    };
+    let make = |seed: u64| D::at_seed(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
         synth::validate(Session::with_env(info.name), source, seeds, &|| {
             D::new(task)
@@ -342,7 +338,7 @@ where
                 "found": result.source.is_some(),
                 "program": text,
                 "search_seeds": result.search_seeds,
-                "check_seeds": result.checks,
+                "check_seeds": result.check_seeds,
                 "search_reward": result.search_reward,
                 "holdout": result.validation.as_ref().map(|v| json!({
                     "seeds": format!("{}..{}", v.seeds.start, v.seeds.end),
@@ -417,13 +413,12 @@ fn program_text(a: &SynthArgs, task: &str, r: &Synthesis) -> String {
     };
     match (&r.source, &r.validation) {
         (Some(_), Some(v)) => {
-            let checks = match r.checks {
-                0 => String::new(),
-                1 => format!(" and on the check seed {}", a.seed + 500),
-                n => format!(
-                    " and on {n} check seeds ({}, {}, ...)",
-                    a.seed + 500,
-                    a.seed + 1500
+            let checks = match r.check_seeds.as_slice() {
+                [] => String::new(),
+                [one] => format!(" and on the check seed {one}"),
+                [first, second, ..] => format!(
+                    " and on {} check seeds ({first}, {second}, ...)",
+                    r.check_seeds.len()
                 ),
             };
             header.push(format!("// Reward 1 on the search seeds {seeds}{checks}."));

@@ -235,9 +235,9 @@ enum Verdict<D> {
 
 struct Search<'e, 'a, D> {
     env: &'e Env<'a, D>,
-    /// The search seeds' initial states: the environment's, then the sub-goal checks that joined.
+    /// The search seeds' initial states: the environment's, then the checks that joined.
     base: Vec<D>,
-    /// The sub-goal checks that have not joined the search seeds.
+    /// The checks that have not joined the search seeds.
     checks: Vec<D>,
     /// Whether the current goal is the last one.
     last: bool,
@@ -661,7 +661,6 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         Verdict::Fail
     }
 
-    /// The children of a popped candidate.
     /// The children of a popped candidate, each with whether its runs may go on from the
     /// candidate's (it differs from the candidate where the candidate's run paused).
     fn expand(&mut self, c: &Cand<D>, rng: &mut ChaCha8Rng) -> Vec<(Vec<Stmt>, usize, bool)> {
@@ -741,34 +740,25 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             !parent.is_empty() && matches!(prog::stmt_at(&mut probe, parent), Some(Stmt::If { .. }))
         };
         let mut out = Vec::new();
-        if kind == HoleKind::Unit {
-            // Exactly one skill call, and the hole is gone.
-            for a in self.actions(previous, rng) {
-                let mut child = prog.to_vec();
-                if let Some((block, i)) = prog::block_at(&mut child, path) {
-                    block[i] = Stmt::Act {
-                        action: a,
-                        pre: Abs::BOTTOM,
-                        post: Abs::BOTTOM,
-                    };
-                    out.push(child);
-                }
-            }
-            return out;
-        }
         for a in self.actions(previous, rng) {
             let mut child = prog.to_vec();
             if let Some((block, i)) = prog::block_at(&mut child, path) {
-                block.insert(
-                    i,
-                    Stmt::Act {
-                        action: a,
-                        pre: Abs::BOTTOM,
-                        post: Abs::BOTTOM,
-                    },
-                );
+                let call = Stmt::Act {
+                    action: a,
+                    pre: Abs::BOTTOM,
+                    post: Abs::BOTTOM,
+                };
+                if kind == HoleKind::Unit {
+                    // Exactly one skill call, and the hole is gone.
+                    block[i] = call;
+                } else {
+                    block.insert(i, call);
+                }
                 out.push(child);
             }
+        }
+        if kind == HoleKind::Unit {
+            return out;
         }
         let ends_exiting_loop = self.params.close_exiting_loops && exits_loop && !after_loop;
         if kind == HoleKind::Block

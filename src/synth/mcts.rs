@@ -70,11 +70,8 @@ pub fn children(s: &[Sk], literals: &[Lit], max_loops: usize, unit: bool) -> Vec
     if loops(s) < max_loops {
         for &l in literals {
             let mut c = s.to_vec();
-            if unit {
-                replace_leftmost(&mut c, &[Sk::U, Sk::While(l, vec![Sk::S]), Sk::S]);
-            } else {
-                replace_leftmost(&mut c, &[Sk::While(l, vec![Sk::S]), Sk::S]);
-            }
+            let production = [Sk::U, Sk::While(l, vec![Sk::S]), Sk::S];
+            replace_leftmost(&mut c, &production[usize::from(!unit)..]);
             out.push(c);
         }
     }

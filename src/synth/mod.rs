@@ -157,8 +157,8 @@ pub struct Synthesis {
     /// record.
     pub best_source: Option<String>,
     pub search_seeds: Vec<u64>,
-    /// How many check seeds a solution also reached the goal on (`Config::checks`).
-    pub checks: usize,
+    /// The check seeds a solution also reached the goal on (`Config::check_seeds`).
+    pub check_seeds: Vec<u64>,
     /// Mean reward of the program on the search seeds (the best one seen when nothing was found).
     pub search_reward: f64,
     pub validation: Option<Validation>,
@@ -247,8 +247,23 @@ impl Vocabulary {
         }
     }
 
-    /// Keep only the predicate instances and actions named (as written: `present(goal)`,
-    /// `turnLeft()`); `Err` names one that is not in the vocabulary.
+    /// What synthesized programs are made of, for `exec`.
+    pub fn table(&self) -> Table<'_> {
+        Table {
+            instances: &self.instances,
+            actions: &self.actions,
+            unobserved: self.unobserved,
+        }
+    }
+
+    /// The index of the predicate instance written `name` (`present(goal)`).
+    fn instance_index(&self, name: &str) -> Result<usize, String> {
+        self.instance_names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| format!("no predicate instance `{name}`"))
+    }
+
     /// The instances whose names are not in `names`, a bit each.
     pub fn instances_outside(&self, names: &[String]) -> u64 {
         self.instance_names
@@ -261,16 +276,13 @@ impl Vocabulary {
     /// Leave these predicate instances out of the abstract state.
     pub fn leave_out(&mut self, predicates: &[String]) -> Result<(), String> {
         for p in predicates {
-            let i = self
-                .instance_names
-                .iter()
-                .position(|n| n == p)
-                .ok_or_else(|| format!("no predicate instance `{p}` in the task's predicates"))?;
-            self.unobserved |= 1 << i;
+            self.unobserved |= 1 << self.instance_index(p)?;
         }
         Ok(())
     }
 
+    /// Keep only the predicate instances and actions named (as written: `present(goal)`,
+    /// `turnLeft()`); `Err` names one that is not in the vocabulary.
     pub fn restrict(
         &self,
         predicates: &[String],
@@ -285,11 +297,7 @@ impl Vocabulary {
             unobserved: 0,
         };
         for p in predicates {
-            let i = self
-                .instance_names
-                .iter()
-                .position(|n| n == p)
-                .ok_or_else(|| format!("no predicate instance `{p}`"))?;
+            let i = self.instance_index(p)?;
             v.instances.push(self.instances[i]);
             v.instance_names.push(p.clone());
         }
@@ -369,11 +377,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         cancel: cfg.cancel.as_deref(),
     };
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-    let table = Table {
-        instances: &vocab.instances,
-        actions: &vocab.actions,
-        unobserved: vocab.unobserved,
-    };
+    let table = vocab.table();
     let mut search_seeds: Vec<u64> = (0..cfg.seeds.max(1) as u64)
         .map(|k| cfg.seed + 1000 * k)
         .collect();
@@ -382,7 +386,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         source: None,
         best_source: None,
         search_seeds: search_seeds.clone(),
-        checks: cfg.check_seeds().count(),
+        check_seeds: cfg.check_seeds().collect(),
         search_reward: 0.0,
         validation: None,
         rollouts: 0,
@@ -396,7 +400,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     for round in 0..cfg.rounds.max(1) {
         result.rounds = round + 1;
         let starts: Vec<D> = search_seeds.iter().map(|&s| make(s)).collect();
-        let checks: Vec<D> = cfg.check_seeds().map(make).collect();
+        let checks: Vec<D> = result.check_seeds.iter().map(|&s| make(s)).collect();
         let accept = cfg.accept.as_ref().map(|a| {
             let names = &names;
             move |p: &[Stmt]| {
@@ -682,22 +686,16 @@ pub fn sketch_from_ir(
 /// runs from `starts`, without stopping anywhere: the artifact's `execute_and_update`, which gives
 /// the calls of a program the pre- and postconditions under which it was seen to work. A predicate
 /// the earlier task never made true stays false in them, so a later task's new situations (a door
-/// in front) are breakpoints where conditionals get synthesized. Returns the environment steps.
+/// in front) are breakpoints where conditionals get synthesized.
 pub fn replay<D: Domain + Clone>(
     program: &mut [Stmt],
     vocab: &Vocabulary,
     starts: impl IntoIterator<Item = D>,
-) -> u64 {
-    let table = Table {
-        instances: &vocab.instances,
-        actions: &vocab.actions,
-        unobserved: vocab.unobserved,
-    };
-    let mut steps = 0;
+) {
+    let table = vocab.table();
     for mut d in starts {
-        steps += exec::run(program, &mut d, &table, exec::Mode::Record).skills;
+        exec::run(program, &mut d, &table, exec::Mode::Record);
     }
-    steps
 }
 
 /// Make the instances of `mask` known false in every call's pre- and postcondition that is not ⊥.

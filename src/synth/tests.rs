@@ -71,11 +71,7 @@ fn fig11(v: &Vocabulary) -> Vec<Stmt> {
 }
 
 fn run(v: &Vocabulary, p: &mut [Stmt]) -> exec::Run {
-    let table = Table {
-        instances: &v.instances,
-        actions: &v.actions,
-        unobserved: 0,
-    };
+    let table = v.table();
     exec::run(p, &mut room(), &table, Mode::Infer)
 }
 
@@ -314,11 +310,7 @@ fn a_library_procedure_runs_as_one_action() {
         program,
     );
     let call = (v.actions.len() - 1) as u16;
-    let table = Table {
-        instances: &v.instances,
-        actions: &v.actions,
-        unobserved: 0,
-    };
+    let table = v.table();
     // In the room's corner facing east, a wall on the right: after turning around, the wall is on
     // the left, and the call took two skills of the caller's fuel.
     let mut p = vec![act(call), Stmt::Hole(HoleKind::Block)];
@@ -351,11 +343,7 @@ fn a_library_procedure_runs_as_one_action() {
 fn a_run_knows_whether_its_goal_was_reached_inside_a_loop() {
     // fourCorners from its start (row 10, column 2, facing east): one corner (0.25) is the goal.
     let v = vocab();
-    let table = Table {
-        instances: &v.instances,
-        actions: &v.actions,
-        unobserved: 0,
-    };
+    let table = v.table();
     let start = || {
         let mut k = Karel::new(Task::FourCorners);
         k.reset_seed(0);

@@ -1,16 +1,9 @@
 //! The command line, through the built binary.
 
+use crate::support::regusc;
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
-
-fn regusc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_regusc"))
-        .args(args)
-        .current_dir(crate::support::root())
-        .output()
-        .expect("binary runs")
-}
 
 fn code(o: &Output) -> i32 {
     o.status.code().expect("exit code")

@@ -1,15 +1,7 @@
 //! `regusc curriculum`: tasks synthesized in order, solutions lifted to typed library modules that
 //! `check` accepts, reruns that go on from what is written, and descriptions that are refused.
 
-use std::process::{Command, Output};
-
-fn regusc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_regusc"))
-        .args(args)
-        .current_dir(crate::support::root())
-        .output()
-        .expect("binary runs")
-}
+use crate::support::regusc;
 
 use crate::support::write;
 

@@ -3,6 +3,16 @@
 use regusc::diag::{ColorChoice, Diagnostic};
 use regusc::session::{Compiled, Session};
 use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Run the built binary with `args`, from the crate's folder.
+pub fn regusc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_regusc"))
+        .args(args)
+        .current_dir(crate::support::root())
+        .output()
+        .expect("binary runs")
+}
 
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

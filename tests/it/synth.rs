@@ -246,7 +246,7 @@ fn closing_loops_that_would_end_completes_the_general_seeder_sketch() {
 /// the synthesizer can express, the same reward, fuel and stop on 50 seeds.
 #[test]
 fn the_synthesizers_runs_agree_with_the_interpreter() {
-    use regusc::synth::exec::{self, Stop, Table};
+    use regusc::synth::exec::{self, Stop};
     let dir = crate::support::root().join("programs/karel");
     let mut compared = 0;
     for f in crate::fixtures::walk(&dir) {
@@ -263,11 +263,7 @@ fn the_synthesizers_runs_agree_with_the_interpreter() {
         let Ok(sk) = synth::sketch_from_ir(&p, &vocab) else {
             continue; // `and`, `return`s: not in the synthesizer's language
         };
-        let table = Table {
-            instances: &vocab.instances,
-            actions: &vocab.actions,
-            unobserved: 0,
-        };
+        let table = vocab.table();
         for seed in 0..50 {
             let mut a = Karel::new(task);
             a.reset_seed(seed);
@@ -361,7 +357,7 @@ fn check_seeds_inside_the_completer_make_one_round_enough_for_maze() {
     let rate = |r: &Synthesis| r.validation.as_ref().expect("validated").success_rate;
     assert!(rate(&plain) < 0.9, "{}", rate(&plain));
     assert_eq!(rate(&checked), 1.0);
-    assert_eq!(checked.checks, 50);
+    assert_eq!(checked.check_seeds.len(), 50);
     // The check seeds sit between the search seeds, away from the held-out ones.
     let seeds: Vec<u64> = cfg.check_seeds().collect();
     assert!(seeds.is_empty());
