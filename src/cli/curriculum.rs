@@ -116,6 +116,9 @@ struct LiftSpec {
     param: String,
     #[serde(rename = "type")]
     ty: String,
+    /// A predicate (`present`): the task's run ends once it holds of the object, and the lifted
+    /// skill returns once it holds of its parameter (`roomGet(key)` stops facing the key).
+    until: Option<String>,
 }
 
 fn default_param() -> String {
@@ -331,7 +334,16 @@ where
                     err!("{}", s.render(&compiled.diagnostics, ctx.color));
                     return 1;
                 };
-                match synth::sketch_from_ir(&p, &vocab) {
+                // Reaching the goal ends this task's runs: the skills' stops there are dead.
+                let ends: Vec<_> = step
+                    .lift
+                    .iter()
+                    .filter_map(|l| {
+                        let until = l.until.as_ref()?;
+                        full.instance_named(&format!("{until}({})", l.object))
+                    })
+                    .collect();
+                match synth::sketch_from_ir_ending(&p, &vocab, &ends) {
                     Ok(mut sk) => {
                         // An earlier task's program: its conditions are those of its own task.
                         let earlier = step.start.as_ref().and_then(|s| {
@@ -512,6 +524,7 @@ where
                 object: &l.object,
                 param: &l.param,
                 ty: &l.ty,
+                until: l.until.as_deref(),
             };
             let module = match lift::lift(source, &how) {
                 Ok(m) => m,

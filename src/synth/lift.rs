@@ -3,7 +3,7 @@
 //! parameter — in calls, conditions and the `@pre`/`@post` annotations — so that later tasks call it
 //! on other objects of the type (`get(key)`, `get(door)`), checked by the type checker.
 
-use crate::ast::{Block, Cond, CondKind, Def, Ident, Item, Module, Param, Stmt, StmtKind};
+use crate::ast::{Block, Call, Cond, CondKind, Def, Ident, Item, Module, Param, Stmt, StmtKind};
 use crate::span::FileId;
 
 /// What to lift, and as what.
@@ -16,6 +16,12 @@ pub struct Lift<'a> {
     /// The parameter's name and type (`o`, `target`).
     pub param: &'a str,
     pub ty: &'a str,
+    /// A predicate of the parameter that ends the procedure (`present`): after every call in the
+    /// body but the last, `if (present(o)) { return; }`. In a task whose run ends once
+    /// `present(goal)` holds, the solution never acts past that point; the check keeps the lifted
+    /// skill to the same behaviour on other objects (`get(key)` stops facing the key, where the
+    /// solution would have walked on, never having had to stop).
+    pub until: Option<&'a str>,
 }
 
 /// `source` (a program: imports and statements) as a module that defines the lifted procedure,
@@ -39,6 +45,35 @@ pub fn lift(source: &str, how: &Lift<'_>) -> Result<String, String> {
         }
     }
     let span = module.span;
+    if let Some(pred) = how.until {
+        let check = Stmt {
+            annotations: Vec::new(),
+            kind: StmtKind::If {
+                arms: vec![(
+                    Cond {
+                        kind: CondKind::Pred(Call {
+                            name: Ident::new(pred, span),
+                            args: vec![Ident::new(how.param, span)],
+                            span,
+                        }),
+                        span,
+                    },
+                    Block {
+                        stmts: vec![Stmt {
+                            annotations: Vec::new(),
+                            kind: StmtKind::Return,
+                            span,
+                        }],
+                        span,
+                        braced: true,
+                    },
+                )],
+                otherwise: None,
+            },
+            span,
+        };
+        stop_after_calls(&mut body, &check, true);
+    }
     items.push(Item::Def(Def {
         name: Ident::new(how.name, span),
         params: vec![Param {
@@ -59,6 +94,33 @@ pub fn lift(source: &str, how: &Lift<'_>) -> Result<String, String> {
         span,
     };
     Ok(crate::fmt::format_module(&lifted, source))
+}
+
+/// `check` after every call in `stmts`, at every depth; not after the last statement of the
+/// procedure's body (`last`), where the procedure ends anyway.
+fn stop_after_calls(stmts: &mut Vec<Stmt>, check: &Stmt, last: bool) {
+    let old = std::mem::take(stmts);
+    let n = old.len();
+    for (i, mut s) in old.into_iter().enumerate() {
+        let is_call = matches!(s.kind, StmtKind::Call(_));
+        match &mut s.kind {
+            StmtKind::While { body, .. } => stop_after_calls(&mut body.stmts, check, false),
+            StmtKind::If { arms, otherwise } => {
+                let ends = last && i + 1 == n;
+                for (_, b) in arms {
+                    stop_after_calls(&mut b.stmts, check, ends);
+                }
+                if let Some(b) = otherwise {
+                    stop_after_calls(&mut b.stmts, check, ends);
+                }
+            }
+            _ => {}
+        }
+        stmts.push(s);
+        if is_call && !(last && i + 1 == n) {
+            stmts.push(check.clone());
+        }
+    }
 }
 
 fn rename_stmt(s: &mut Stmt, object: &str, param: &str) {
@@ -126,6 +188,7 @@ mod tests {
                 object: "goal",
                 param: "o",
                 ty: "target",
+                until: None,
             },
         )
         .expect("lifts");
@@ -151,8 +214,35 @@ mod tests {
             object: "goal",
             param: "o",
             ty: "target",
+            until: None,
         };
         assert!(lift("def f() { move(); }\nf();\n", &how).is_err());
         assert!(lift("while (", &how).is_err());
+    }
+
+    #[test]
+    fn until_stops_the_procedure_after_every_call_but_the_last() {
+        let lifted = lift(
+            "import minigrid;\nwhile (not onRight(goal)) {\n    if (frontIsClear()) {\n        move();\n    } else {\n        turnLeft();\n    }\n}\nturnRight();\nif (frontIsClear()) {\n    move();\n}\n",
+            &Lift {
+                name: "get",
+                object: "goal",
+                param: "o",
+                ty: "target",
+                until: Some("present"),
+            },
+        )
+        .expect("lifts");
+        let check = "if (present(o)) {\n";
+        // Two calls in the loop, `turnRight`, and none after the `move` that ends the body.
+        assert_eq!(lifted.matches(check).count(), 3, "{lifted}");
+        assert!(
+            lifted.contains("    turnRight();\n    if (present(o)) {\n        return;\n    }\n    if (frontIsClear()) {\n        move();\n    }\n}\n"),
+            "{lifted}"
+        );
+        let mut s = crate::session::Session::with_env("minigrid");
+        let id = s.add_source("lib.regus", format!("{lifted}\nget(key);\n"));
+        let c = s.compile(id);
+        assert!(c.diagnostics.is_empty(), "{lifted}");
     }
 }

@@ -273,6 +273,11 @@ impl Vocabulary {
             .fold(0, |m, (i, _)| m | 1 << i)
     }
 
+    /// The predicate instance written `name` (`present(goal)`), if there is one.
+    pub fn instance_named(&self, name: &str) -> Option<(Id, Args)> {
+        self.instance_index(name).ok().map(|i| self.instances[i])
+    }
+
     /// Leave these predicate instances out of the abstract state.
     pub fn leave_out(&mut self, predicates: &[String]) -> Result<(), String> {
         for p in predicates {
@@ -674,9 +679,21 @@ pub fn sketch_from_ir(
     program: &crate::ir::Program,
     vocab: &Vocabulary,
 ) -> Result<Vec<Stmt>, crate::span::Span> {
+    sketch_from_ir_ending(program, vocab, &[])
+}
+
+/// [`sketch_from_ir`] for a task whose run ends as soon as one of `ends` holds (`present(goal)`):
+/// an `if (c) { return; }` on one of them can never fire, and is dropped. That is how a skill
+/// lifted with `until` (which returns once it faces its object) inlines at the goal.
+pub fn sketch_from_ir_ending(
+    program: &crate::ir::Program,
+    vocab: &Vocabulary,
+    ends: &[(Id, Args)],
+) -> Result<Vec<Stmt>, crate::span::Span> {
     Inliner {
         program,
         vocab,
+        ends,
         depth: 0,
     }
     .block(&program.body, &[], false)
@@ -728,6 +745,7 @@ const MAX_INLINE_DEPTH: usize = 16;
 struct Inliner<'p> {
     program: &'p crate::ir::Program,
     vocab: &'p Vocabulary,
+    ends: &'p [(Id, Args)],
     depth: usize,
 }
 
@@ -767,6 +785,15 @@ impl Inliner<'_> {
             }
             _ => Err(span),
         }
+    }
+
+    /// `if (c) { return; }` where `c` is one of the conditions that end the run.
+    fn is_dead_stop(&self, arms: &[(crate::ir::Cond, Vec<crate::ir::Node>)], frame: &[Id]) -> bool {
+        let [(crate::ir::Cond::Pred { id, args }, then)] = arms else {
+            return false;
+        };
+        let returns = matches!(then.as_slice(), [crate::ir::Node::Return { .. }]);
+        returns && self.ends.contains(&(*id, Self::resolve(args, frame)))
     }
 
     /// `ends_proc`: the block is a procedure's body, where a last `return` changes nothing.
@@ -814,6 +841,9 @@ impl Inliner<'_> {
                     cond: self.lit(cond, frame, *span)?,
                     body: self.block(body, frame, false)?,
                 }),
+                Node::If {
+                    arms, otherwise, ..
+                } if otherwise.is_empty() && self.is_dead_stop(arms, frame) => {}
                 Node::If {
                     arms,
                     otherwise,

@@ -57,7 +57,7 @@ macro_rules! crossing_task {
       "task": "randomCrossing",
       "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()"],
       "actions": ["move()", "turnLeft()", "turnRight()"],
-      "lift": { "name": "crossingGet", "object": "goal", "type": "target" },
+      "lift": { "name": "crossingGet", "object": "goal", "type": "target", "until": "present" },
       "timeout": 60
     }"#
     };
@@ -182,7 +182,17 @@ const ROOMS: &str = concat!(
       "predicates": ["present(goal)", "onLeft(goal)", "onRight(goal)", "frontIsClear()", "leftIsClear()", "rightIsClear()", "present(door)"],
       "actions": ["move()", "turnLeft()", "turnRight()", "toggle(door)"],
       "start": "multiRoomNoDoor",
+      "lift": {"name": "roomGet", "object": "goal", "type": "target", "until": "present"},
       "lambda": 0.5,
+      "timeout": 60
+    },
+    {
+      "task": "lockedRoom",
+      "predicates": ["present(goal)", "frontIsClear()", "present(door)", "present(lockedDoor)", "present(key)"],
+      "actions": ["move()", "turnLeft()", "toggle(door)", "pickup(key)"],
+      "uses": ["roomGet(goal)", "roomGet(key)", "roomGet(lockedDoor)"],
+      "lambda": 0.5,
+      "pops": 7000,
       "timeout": 60
     }
   ]
@@ -196,7 +206,7 @@ fn a_later_task_extends_an_earlier_program_with_conditionals() {
     // doors of multiRoom are new states there, and the conditionals that open them are
     // synthesized on demand.
     let (_, _, out, v) = synthesize("rooms", ROOMS);
-    for i in 0..3 {
+    for i in 0..4 {
         assert_eq!(v["tasks"][i]["status"], "solved", "{}", v["tasks"][i]);
         assert_eq!(v["tasks"][i]["success_rate"], 1.0);
     }
@@ -206,6 +216,21 @@ fn a_later_task_extends_an_earlier_program_with_conditionals() {
         !program.contains("crossingGet(goal);"),
         "inlined: {program}"
     );
+    // Lifted with `until`, roomGet returns once it faces its object: roomGet(key) stops at the
+    // key, where multiRoom's program would walk on into it for ever (a key counts as clear), and
+    // lockedRoom is a line of calls. The stops are dead where the goal ends the run, so
+    // multiRoomNoDoor's calls of crossingGet(goal) (lifted so too) inlined into multiRoom.
+    let skill = std::fs::read_to_string(out.join("lib/roomGet.regus")).expect("written");
+    assert!(skill.contains("if (present(o)) {\n"), "{skill}");
+    let program = std::fs::read_to_string(out.join("lockedRoom.regus")).expect("written");
+    for call in [
+        "roomGet(key);",
+        "pickup(key);",
+        "roomGet(lockedDoor);",
+        "roomGet(goal);",
+    ] {
+        assert!(program.contains(call), "{call}: {program}");
+    }
 }
 
 #[test]

@@ -430,4 +430,13 @@ fn a_starting_program_has_its_procedure_calls_inlined() {
     // A `return` that does not end its procedure cannot be inlined.
     let early = compile("def f() { if (present(marker)) { return; } move(); }\nf();\n");
     assert!(synth::sketch_from_ir(&early, &vocab).is_err());
+    // Unless its condition ends the run anyway (a skill lifted with `until`, at the goal).
+    let present = vocab
+        .instance_named("present(marker)")
+        .expect("an instance");
+    let moved = synth::sketch_from_ir(&compile("move();\n"), &vocab).expect("plain");
+    let dropped = synth::sketch_from_ir_ending(&early, &vocab, &[present]).expect("inlined");
+    assert_eq!(dropped, moved);
+    let other = vocab.instance_named("frontIsClear()").expect("an instance");
+    assert!(synth::sketch_from_ir_ending(&early, &vocab, &[other]).is_err());
 }
