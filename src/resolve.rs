@@ -208,11 +208,9 @@ impl Loader {
                 diags.push(ResolveError::TooMany { span }.into_diagnostic());
                 break;
             }
-            let importer_dir = if modules[cur].is_main {
-                main_dir.map(Path::to_path_buf)
-            } else {
-                None
-            };
+            // Every module's imports are searched in the main file's folder too: the program's
+            // root, where a curriculum's `lib/` modules import each other as `lib.x`.
+            let importer_dir = main_dir.map(Path::to_path_buf);
             match self.find(map, &name, span, importer_dir.as_deref(), &mut diags) {
                 Some((file, domain_info)) => {
                     let ast = parse_into(map, file, &mut diags);

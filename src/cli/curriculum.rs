@@ -83,6 +83,8 @@ struct Step {
     lambda: Option<f64>,
     /// Check seeds a solution must also pass inside the completer (`regusc synth --checks`).
     checks: Option<usize>,
+    /// Rounds of held-out validation, each adding a failing seed to the search (default 20).
+    rounds: Option<usize>,
     /// Predicates conditions may test but the abstract state leaves out (the artifact leaves
     /// `has_key` out of LockedRoom's).
     #[serde(default)]
@@ -398,6 +400,9 @@ where
         if let Some(n) = step.checks {
             cfg.checks = n;
         }
+        if let Some(n) = step.rounds {
+            cfg.rounds = n;
+        }
         if let Some(n) = step.max_actions {
             cfg.params.max_actions = n;
         }
@@ -426,14 +431,31 @@ where
                 };
                 later.push((t, also.object.clone(), seeds));
             }
-            let from = format!("({})", lift.object);
             let lib = out.clone();
             let env_name = info.name;
+            let lift = (
+                lift.name.clone(),
+                lift.object.clone(),
+                lift.param.clone(),
+                lift.ty.clone(),
+                lift.until.clone(),
+            );
             cfg.accept = Some(synth::Accept(std::sync::Arc::new(move |source: &str| {
+                // The skill as later tasks will call it: lifted (with its stops), on `object`.
+                let (name, object, param, ty, until) = &lift;
+                let how = lift::Lift {
+                    name,
+                    object,
+                    param,
+                    ty,
+                    until: until.as_deref(),
+                };
+                let Ok(module) = lift::lift(source, &how) else {
+                    return false;
+                };
                 later.iter().all(|(t, object, seeds)| {
                     let text = format!(
-                        "{}\n@pre(present({object}))\nturnLeft();\n",
-                        source.replace(&from, &format!("({object})"))
+                        "{module}\n{name}({object});\n@pre(present({object}))\nturnLeft();\n"
                     );
                     let mut s = Session::with_env(env_name);
                     s.options.keep_annotations = true;
@@ -493,20 +515,29 @@ where
                 );
             }
             failed = true;
+            if a.no_curriculum {
+                // Without earlier skills no task needs another's: the ablation goes on.
+                continue;
+            }
             // Later tasks may need this one's skill: the curriculum stops here.
             break;
         };
         if !solved {
             failed = true;
         }
+        // On every evaluation seed, those that joined the search included (the library's tests
+        // hold the header to this).
+        let rewards = validate(source, eval.clone());
+        let n = rewards.len().max(1) as f64;
         let header = format!(
-            "// {name}: synthesized by `regusc curriculum` (task {} of {}), {:.2} s, {} programs evaluated.\n// measured on seeds {}: success {:.1}%\n",
+            "// {name}: synthesized by `regusc curriculum` (task {} of {}), {:.2} s, {} programs evaluated.\n// measured on seeds {}: success {:.1}%, mean reward {:.3}\n",
             rows.len(),
             c.tasks.len(),
             r.elapsed.as_secs_f64(),
             r.counters.programs,
             c.eval_seeds,
-            success.unwrap_or(0.0) * 100.0
+            rewards.iter().filter(|r| **r >= 1.0 - 1e-9).count() as f64 / n * 100.0,
+            rewards.iter().sum::<f64>() / n,
         );
         if let Err(e) = std::fs::write(&program_path, format!("{header}{source}")) {
             print_plain(

@@ -237,16 +237,16 @@ fn a_later_task_extends_an_earlier_program_with_conditionals() {
 fn also_rejects_a_solution_that_does_not_serve_a_later_use() {
     // randomCrossing's solution must also find `o` when `goal` is replaced by it: for the goal
     // itself it does; there is no ball in the crossing, so nothing can pass that.
-    let with = |object: &str| {
+    let with = |object: &str, timeout: u32| {
         CROSSING.replace(
             r#""timeout": 60"#,
             &format!(
-                r#""timeout": 5, "also": [{{"task": "randomCrossing", "object": "{object}", "seeds": "1..20"}}]"#
+                r#""timeout": {timeout}, "also": [{{"task": "randomCrossing", "object": "{object}", "seeds": "1..20"}}]"#
             ),
         )
     };
-    let (_, _, _, v) = synthesize("also-goal", &with("goal"));
+    let (_, _, _, v) = synthesize("also-goal", &with("goal", 60));
     assert_eq!(v["tasks"][0]["status"], "solved", "{}", v["tasks"][0]);
-    let (_, _, _, v) = synthesize_exiting("also-ball", &with("ball"), 1);
+    let (_, _, _, v) = synthesize_exiting("also-ball", &with("ball", 5), 1);
     assert_eq!(v["tasks"][0]["status"], "unsolved", "{}", v["tasks"][0]);
 }

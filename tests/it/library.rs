@@ -73,11 +73,12 @@ fn evaluate<D: Domain + Send>(
     }
 }
 
-/// The programs of one folder as a table; every header states its figures, and every `<task>.regus`
-/// solves every seed. Returns the table and the number of main programs.
+/// The programs of one folder as a table; every header states its figures, and (with `solved`)
+/// every `<task>.regus` solves every seed. Returns the table and the number of main programs.
 fn table(
     folder: &str,
     seeds: Range<u64>,
+    solved: bool,
     eval: impl Fn(&std::path::Path, &str, Range<u64>) -> Row,
 ) -> (String, usize) {
     let dir = crate::support::root().join(folder);
@@ -111,7 +112,9 @@ fn table(
         // The main program of each task (`<task>.regus`) solves every seed.
         if row.name.matches('.').count() == 1 {
             mains += 1;
-            assert_eq!(row.success, 1.0, "{} is a task's main program", row.name);
+            if solved {
+                assert_eq!(row.success, 1.0, "{} is a task's main program", row.name);
+            }
         }
         table.push_str(&format!(
             "{:<37} {:.4}  {:.4}  {:>6.1}%  {}\n",
@@ -127,7 +130,7 @@ fn table(
 
 #[test]
 fn every_program_on_1000_seeds() {
-    let (table, mains) = table("programs/karel", 0..1000, |f, task, seeds| {
+    let (table, mains) = table("programs/karel", 0..1000, true, |f, task, seeds| {
         let task = Task::from_name(task).expect("file named after a task");
         evaluate(f, "karel", seeds, || Karel::new(task))
     });
@@ -139,10 +142,29 @@ fn every_program_on_1000_seeds() {
 #[test]
 fn every_minigrid_program_on_seeds_1_to_999() {
     use regusc::minigrid::Task;
-    let (table, mains) = table("programs/minigrid", 1..1000, |f, task, seeds| {
+    let (table, mains) = table("programs/minigrid", 1..1000, true, |f, task, seeds| {
         let task = Task::from_name(task).expect("file named after a task");
         evaluate(f, "minigrid", seeds, || MiniGrid::new(task))
     });
     assert_eq!(mains, Task::ALL.len(), "one main program per task");
+    insta::assert_snapshot!(table);
+}
+
+/// What `regusc curriculum programs/minigrid/curriculum.json` wrote (`bench/curriculum.sh
+/// programs/minigrid/synthesized`), re-evaluated: its headers hold, and the table keeps which
+/// tasks are solved on every seed and which are not yet.
+#[test]
+fn the_synthesized_minigrid_curriculum_on_seeds_1_to_999() {
+    use regusc::minigrid::Task;
+    let (table, mains) = table(
+        "programs/minigrid/synthesized",
+        1..1000,
+        false,
+        |f, task, seeds| {
+            let task = Task::from_name(task).expect("file named after a task");
+            evaluate(f, "minigrid", seeds, || MiniGrid::new(task))
+        },
+    );
+    assert_eq!(mains, Task::ALL.len(), "one program per task");
     insta::assert_snapshot!(table);
 }

@@ -58,6 +58,14 @@ pub fn compile_fixture(path: &Path, sketch: bool, annotations: bool) -> (Session
     s.loader
         .lib_dirs
         .push(dir.strip_prefix(root()).unwrap_or(dir).to_path_buf());
+    // A module of a curriculum's `lib/` imports its siblings as `lib.x`, from the folder above
+    // (as `regusc check --lib DIR` takes it).
+    if dir.file_name().is_some_and(|n| n == "lib") {
+        let up = dir.parent().expect("parent");
+        s.loader
+            .lib_dirs
+            .push(up.strip_prefix(root()).unwrap_or(up).to_path_buf());
+    }
     let compiled = if pre.is_empty() {
         s.compile(id)
     } else {
