@@ -2,7 +2,7 @@
 # The MiniGrid curriculum with and without earlier skills; writes bench/curriculum.md.
 # Usage: bench/curriculum.sh [DIR]   (from the repository's root; builds the release binary)
 # DIR: where the run with the curriculum writes its programs and library (default: a temporary
-# folder); `programs/minigrid/synthesized` is the committed one.
+# folder); `programs/minigrid` is the committed one (`bench/curriculum.sh programs/minigrid`).
 set -euo pipefail
 cargo build --release --quiet
 bin=target/release/regusc

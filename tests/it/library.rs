@@ -138,7 +138,9 @@ fn every_program_on_1000_seeds() {
     insta::assert_snapshot!(table);
 }
 
-/// The MiniGrid curriculum's programs on the artifact's evaluation seeds 1-999.
+/// The MiniGrid curriculum's programs, as `regusc curriculum programs/minigrid/curriculum.json
+/// --out programs/minigrid` wrote them (`bench/curriculum.sh programs/minigrid`), on the artifact's
+/// evaluation seeds 1-999: every task solved on every seed.
 #[test]
 fn every_minigrid_program_on_seeds_1_to_999() {
     use regusc::minigrid::Task;
@@ -150,21 +152,21 @@ fn every_minigrid_program_on_seeds_1_to_999() {
     insta::assert_snapshot!(table);
 }
 
-/// What `regusc curriculum programs/minigrid/curriculum.json` wrote (`bench/curriculum.sh
-/// programs/minigrid/synthesized`), re-evaluated: its headers hold, and the table keeps which
-/// tasks are solved on every seed and which are not yet.
+/// The artifact's own MiniGrid programs (`results/*.txt`), translated by hand over the skills of
+/// `programs/minigrid/artifact/lib/curriculum.regus`: six solve every seed as they are; the two
+/// crossings run out of fuel on the longest walks (kept as `<task>.artifact.regus`).
 #[test]
-fn the_synthesized_minigrid_curriculum_on_seeds_1_to_999() {
+fn the_artifact_minigrid_programs_on_seeds_1_to_999() {
     use regusc::minigrid::Task;
     let (table, mains) = table(
-        "programs/minigrid/synthesized",
+        "programs/minigrid/artifact",
         1..1000,
-        false,
+        true,
         |f, task, seeds| {
             let task = Task::from_name(task).expect("file named after a task");
             evaluate(f, "minigrid", seeds, || MiniGrid::new(task))
         },
     );
-    assert_eq!(mains, Task::ALL.len(), "one program per task");
+    assert_eq!(mains, Task::ALL.len(), "one main program per task");
     insta::assert_snapshot!(table);
 }
