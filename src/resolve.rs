@@ -258,11 +258,18 @@ impl Loader {
         }
         let rel: PathBuf = name.split('.').collect::<PathBuf>().with_extension("regus");
         let mut searched = Vec::new();
+        // A module in a folder `lib/` that imports `lib.x` means its sibling: checked on its own
+        // (`regusc check DIR/lib/roomGet.regus`), the folder above is the program's root.
+        let first = name.split('.').next().unwrap_or_default();
+        let package_root = importer_dir
+            .filter(|d| d.file_name().is_some_and(|n| n == first))
+            .and_then(Path::parent);
         let dirs = self
             .lib_dirs
             .iter()
             .map(PathBuf::as_path)
-            .chain(importer_dir);
+            .chain(importer_dir)
+            .chain(package_root);
         for dir in dirs {
             let p = dir.join(&rel);
             searched.push(p.display().to_string());

@@ -338,6 +338,43 @@ fn library_modules_from_lib_folders() {
     assert!(stderr(&o).contains("E0105"), "{}", stderr(&o));
 }
 
+/// A curriculum's program and its `lib/` modules, which import each other as `lib.x`, check and
+/// run as they are: every module's imports are searched from the main file's folder, and a module
+/// of a folder `lib/` checked on its own finds its siblings.
+#[test]
+fn curriculum_modules_find_each_other() {
+    let o = regusc(&[
+        "check",
+        "programs/minigrid/lib/roomGet.regus",
+        "--env",
+        "minigrid",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = regusc(&[
+        "run",
+        "programs/minigrid/lockedRoom.regus",
+        "--env",
+        "minigrid",
+        "--seed",
+        "3",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).contains("terminated by goal"), "{}", stdout(&o));
+    // Elsewhere, `lib.x` is still looked for where it says.
+    let d = scratch("not-a-package");
+    let p = write(
+        &d,
+        "main.regus",
+        "import minigrid;
+import lib.roomGet;
+roomGet(key);
+",
+    );
+    let o = regusc(&["check", &p]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("E0105"), "{}", stderr(&o));
+}
+
 #[test]
 fn world_files_written_by_regusc_run_the_same() {
     let d = scratch("worldout");
