@@ -38,6 +38,10 @@ pub struct CurriculumArgs {
     /// write it (its header says how well it does) and lift it like the others.
     #[arg(long)]
     pub keep_going: bool,
+    /// Write each task's search, a JSON line per pop of the completer's queue, to `DIR/<task>.jsonl`
+    /// (as `regusc synth --search-log`).
+    #[arg(long, value_name = "DIR")]
+    pub search_log: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -480,11 +484,40 @@ where
         cfg.holdout = eval.end.saturating_sub(eval.start);
         cfg.sketch = sketch;
         cfg.imports = imports;
+        let mut log = None;
+        if let Some(dir) = &a.search_log {
+            let path = dir.join(format!("{name}.jsonl"));
+            match std::fs::create_dir_all(dir).and_then(|_| super::synth::open_search_log(&path)) {
+                Ok((file, l)) => {
+                    cfg.search_log = Some(l);
+                    log = Some((file, path));
+                }
+                Err(e) => {
+                    print_plain(
+                        ctx,
+                        &Diagnostic::error(
+                            "E0503",
+                            format!("cannot write `{}`: {e}", path.display()),
+                        ),
+                    );
+                    return 1;
+                }
+            }
+        }
         let make = |seed: u64| D::at_seed(task, seed);
         if a.format == Format::Human {
             errln!("{name}: synthesizing ...");
         }
         let r = synth::synthesize(&vocab, info, &make, &validate, &cfg, &mut |_| {});
+        if let Some((file, path)) = &log {
+            if !super::synth::flush_search_log(file) {
+                print_plain(
+                    ctx,
+                    &Diagnostic::error("E0503", format!("cannot write `{}`", path.display())),
+                );
+                return 1;
+            }
+        }
         let success = r.validation.as_ref().map(|v| v.success_rate);
         let solved = r.source.is_some() && success == Some(1.0);
         rows.push(Row {

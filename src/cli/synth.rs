@@ -102,6 +102,11 @@ pub struct SynthArgs {
     /// Draw the learning curve as an SVG plot.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Write every pop of the completer's queue as a line of JSON: the round, the pop, the queue's
+    /// length, the candidate's priority, mean reward, size, where its run paused, and its program.
+    /// Large; for seeing why a search does not find what it should.
+    #[arg(long, value_name = "FILE")]
+    pub search_log: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -236,6 +241,19 @@ where
     if let Some(on) = a.subgoal_top_level {
         params.subgoal_top_level = on;
     }
+    let (log, search_log) = match &a.search_log {
+        None => (None, None),
+        Some(path) => match open_search_log(path) {
+            Ok((w, l)) => (Some(w), Some(l)),
+            Err(e) => {
+                print_plain(
+                    ctx,
+                    &Diagnostic::error("E0503", format!("cannot write `{}`: {e}", path.display())),
+                );
+                return 1;
+            }
+        },
+    };
     let cfg = Config {
         strategy: a.strategy.into(),
         seed: a.seed,
@@ -260,6 +278,7 @@ where
         cancel: Some(interrupt_flag()),
         accept: None,
         imports: Vec::new(),
+        search_log,
     };
     let make = |seed: u64| D::at_seed(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
@@ -301,6 +320,15 @@ where
         D::task_name(task),
         a.seed
     );
+    if let (Some(w), Some(path)) = (&log, &a.search_log) {
+        if !flush_search_log(w) {
+            print_plain(
+                ctx,
+                &Diagnostic::error("E0503", format!("cannot write `{}`", path.display())),
+            );
+            return 1;
+        }
+    }
     let mut files = Vec::new();
     if let Some(path) = &a.curve {
         let body = if path.extension().is_some_and(|e| e == "json") {
@@ -463,4 +491,32 @@ fn program_text(a: &SynthArgs, task: &str, r: &Synthesis) -> String {
         .unwrap_or_default();
     let text = format!("{}\n{body}", header.join("\n"));
     crate::fmt::format_source(&text).unwrap_or(text)
+}
+
+/// Where a search log goes: a file, written a JSON line per pop.
+pub(super) type SearchLogFile = std::sync::Arc<std::sync::Mutex<std::io::BufWriter<std::fs::File>>>;
+
+/// A search log writing to `path` (`--search-log`), and the file to flush at the end.
+pub(super) fn open_search_log(
+    path: &std::path::Path,
+) -> std::io::Result<(SearchLogFile, synth::SearchLog)> {
+    let file: SearchLogFile = std::sync::Arc::new(std::sync::Mutex::new(std::io::BufWriter::new(
+        std::fs::File::create(path)?,
+    )));
+    let w = file.clone();
+    let log = synth::SearchLog(std::sync::Arc::new(move |p: &synth::LoggedPop| {
+        use std::io::Write;
+        if let Ok(mut w) = w.lock() {
+            if serde_json::to_writer(&mut *w, p).is_ok() {
+                let _ = w.write_all(b"\n");
+            }
+        }
+    }));
+    Ok((file, log))
+}
+
+/// Flush a search log; false if it could not be written.
+pub(super) fn flush_search_log(file: &SearchLogFile) -> bool {
+    use std::io::Write;
+    file.lock().is_ok_and(|mut w| w.flush().is_ok())
 }

@@ -104,6 +104,27 @@ impl Default for Params {
     }
 }
 
+/// One pop of the completer's queue, as a search log sees it (`Env::on_pop`).
+pub struct Pop<'p> {
+    /// Pops so far in this completion, this one included.
+    pub pops: usize,
+    /// The goal being searched for (0: the first sub-goal, or the task's goal).
+    pub stage: usize,
+    /// Candidates left in the queue.
+    pub queue: usize,
+    pub priority: f64,
+    /// The candidate's mean reward over the search seeds.
+    pub mean: f64,
+    /// The index of the search seed its run paused on.
+    pub search: usize,
+    pub stop: &'p Stop,
+    pub prog: &'p [Stmt],
+    pub children: usize,
+}
+
+/// Called at every pop (a search log); the search is the same with or without it.
+pub type PopFn<'a> = dyn Fn(&Pop<'_>) + Sync + 'a;
+
 /// A last word on a solution (`Env::accept`).
 pub type AcceptFn<'a> = dyn Fn(&[Stmt]) -> bool + Sync + 'a;
 
@@ -123,6 +144,8 @@ pub struct Env<'a, D> {
     /// A last word on a program that reaches the task's goal everywhere: `false` rejects it and
     /// the search goes on (the artifact's post-conditions on a task's program, §1.5).
     pub accept: Option<&'a AcceptFn<'a>>,
+    /// Told of every pop of the queue (`regusc synth --search-log`).
+    pub on_pop: Option<&'a PopFn<'a>>,
 }
 
 impl Counters {
@@ -193,6 +216,7 @@ struct Cand<D> {
     search: usize,
     stop: Stop,
     priority: f64,
+    mean: f64,
     order: u64,
     runs: Option<Arc<Runs<D>>>,
 }
@@ -312,6 +336,19 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                         break;
                     };
                     let children = s.expand(&c, rng);
+                    if let Some(log) = s.env.on_pop {
+                        log(&Pop {
+                            pops,
+                            stage,
+                            queue: s.queue.len(),
+                            priority: c.priority,
+                            mean: c.mean,
+                            search: c.search,
+                            stop: &c.stop,
+                            prog: &c.prog,
+                            children: children.len(),
+                        });
+                    }
                     // One after the other: evaluating them in parallel (rayon) was measured at the
                     // same wall time for 1.5x the CPU, as one evaluation takes microseconds.
                     let parent = c.runs.as_deref();
@@ -487,6 +524,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                             search,
                             stop,
                             priority,
+                            mean,
                             order: self.order,
                             runs: runs.map(Arc::new),
                         });

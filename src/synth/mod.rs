@@ -85,6 +85,8 @@ pub struct Config {
     pub accept: Option<Accept>,
     /// Library modules the program imports (curriculum skills offered as actions).
     pub imports: Vec<String>,
+    /// Told of every pop of the completer's queue, in order (`regusc synth --search-log`).
+    pub search_log: Option<SearchLog>,
 }
 
 impl Config {
@@ -123,7 +125,70 @@ impl Default for Config {
             cancel: None,
             accept: None,
             imports: Vec::new(),
+            search_log: None,
         }
+    }
+}
+
+/// One pop of the completer's queue: what it popped and why it stopped there.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LoggedPop {
+    /// The round of held-out validation (from 1).
+    pub round: usize,
+    /// Pops so far in this completion, this one included (1: a new completion began).
+    pub pop: usize,
+    /// The goal searched for: 0 is the first sub-goal (or the task's goal without sub-goals).
+    pub stage: usize,
+    pub queue: usize,
+    pub priority: f64,
+    pub mean_reward: f64,
+    /// The index of the search seed its run paused on (check seeds that joined come last).
+    pub seed_index: usize,
+    /// Skill calls in the program (its structural cost).
+    pub size: usize,
+    /// `hole block at 0/1.1`, `breakpoint at 2`, `done fuel`: where its run paused, as a path of
+    /// statement indices (`.1`: the `else` branch).
+    pub stop: String,
+    pub children: usize,
+    /// The program, holes as `??`, without annotations.
+    pub program: String,
+}
+
+/// A search log (`Config::search_log`).
+#[derive(Clone)]
+pub struct SearchLog(pub Arc<dyn Fn(&LoggedPop) + Send + Sync>);
+
+impl std::fmt::Debug for SearchLog {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("SearchLog(..)")
+    }
+}
+
+fn path_text(path: &prog::Path) -> String {
+    path.iter()
+        .map(|(i, b)| {
+            if *b == 0 {
+                i.to_string()
+            } else {
+                format!("{i}.{b}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
+fn stop_text(stop: &exec::Stop) -> String {
+    match stop {
+        exec::Stop::Hole { path, kind, .. } => {
+            let kind = match kind {
+                prog::HoleKind::Block => "block",
+                prog::HoleKind::Branch => "branch",
+                prog::HoleKind::Unit => "unit",
+            };
+            format!("hole {kind} at {}", path_text(path))
+        }
+        exec::Stop::Breakpoint { path, .. } => format!("breakpoint at {}", path_text(path)),
+        exec::Stop::Done(t) => format!("done {}", t.as_str()),
     }
 }
 
@@ -422,6 +487,24 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             .filter(|g| *g < goal)
             .collect();
         goals.push(goal);
+        let on_pop = cfg.search_log.as_ref().map(|log| {
+            let names = &names;
+            move |p: &complete::Pop<'_>| {
+                (log.0)(&LoggedPop {
+                    round: round + 1,
+                    pop: p.pops,
+                    stage: p.stage,
+                    queue: p.queue,
+                    priority: p.priority,
+                    mean_reward: p.mean,
+                    seed_index: p.search,
+                    size: prog::actions(p.prog),
+                    stop: stop_text(p.stop),
+                    children: p.children,
+                    program: names.source(p.prog, false),
+                })
+            }
+        });
         let env = Env {
             starts: &starts,
             table: &table,
@@ -429,6 +512,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             inverse: &vocab.inverse,
             checks: &checks,
             accept: accept.as_ref().map(|f| f as &complete::AcceptFn),
+            on_pop: on_pop.as_ref().map(|f| f as &complete::PopFn),
         };
         let before = result.rollouts;
         let mut report = |p: &Progress| {

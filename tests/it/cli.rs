@@ -452,6 +452,71 @@ fn missing_task_and_unwritable_output() {
     assert!(stderr(&o).contains("error[E0503]"), "{}", stderr(&o));
 }
 
+/// `--search-log`: a line of JSON per pop, in order, and the same search as without it.
+#[test]
+fn synth_search_log_has_every_pop() {
+    let d = scratch("search-log");
+    let log = d.join("pops.jsonl").display().to_string();
+    let args = [
+        "synth",
+        "--env",
+        "karel",
+        "--task",
+        "fourCorners",
+        "--holdout",
+        "100",
+    ];
+    let plain = regusc(&args);
+    let mut with = args.to_vec();
+    with.extend(["--search-log", log.as_str()]);
+    let logged = regusc(&with);
+    assert_eq!(code(&logged), 0, "{}", stderr(&logged));
+    let program = |o: &std::process::Output| {
+        stdout(o)
+            .lines()
+            .filter(|l| !l.starts_with("//"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(program(&plain), program(&logged), "the log changes nothing");
+    let text = std::fs::read_to_string(&log).expect("written");
+    let pops: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("a JSON line"))
+        .collect();
+    assert!(!pops.is_empty());
+    assert_eq!(pops[0]["pop"], 1, "{}", pops[0]);
+    for w in pops.windows(2) {
+        let (a, b) = (w[0]["pop"].as_u64().unwrap(), w[1]["pop"].as_u64().unwrap());
+        assert!(
+            b == a + 1 || b == 1,
+            "pops count up within a completion: {a} then {b}"
+        );
+    }
+    for p in &pops {
+        let stop = p["stop"].as_str().expect("stop");
+        assert!(
+            ["hole block at ", "hole branch at ", "breakpoint at "]
+                .iter()
+                .any(|k| stop.starts_with(k)),
+            "{stop}"
+        );
+        assert!(p["program"]
+            .as_str()
+            .is_some_and(|t| t.contains("??") || stop.starts_with("breakpoint")));
+        assert_eq!(p["round"], 1);
+    }
+    let o = regusc(&[
+        "synth",
+        "--task",
+        "fourCorners",
+        "--search-log",
+        "/nonexistent/dir/x.jsonl",
+    ]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("error[E0503]"), "{}", stderr(&o));
+}
+
 #[test]
 fn synth_writes_a_program_that_runs() {
     let d = scratch("synth");

@@ -250,3 +250,34 @@ fn also_rejects_a_solution_that_does_not_serve_a_later_use() {
     let (_, _, _, v) = synthesize_exiting("also-ball", &with("ball", 5), 1);
     assert_eq!(v["tasks"][0]["status"], "unsolved", "{}", v["tasks"][0]);
 }
+
+#[test]
+fn search_logs_are_written_per_task() {
+    let d = scratch("search-log");
+    let file = write(&d, "curriculum.json", CROSSING);
+    let out = d.join("out").display().to_string();
+    let logs = d.join("logs");
+    let o = regusc(&[
+        "curriculum",
+        &file,
+        "--out",
+        &out,
+        "--search-log",
+        &logs.display().to_string(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let text = std::fs::read_to_string(logs.join("randomCrossing.jsonl")).expect("written");
+    let first: serde_json::Value =
+        serde_json::from_str(text.lines().next().expect("a pop")).expect("JSON");
+    assert_eq!(first["pop"], 1);
+    assert!(
+        first["program"].as_str().is_some_and(|p| p.contains("??")),
+        "{first}"
+    );
+    assert!(text.lines().count() > 10);
+}
