@@ -107,6 +107,11 @@ pub struct SynthArgs {
     /// Large; for seeing why a search does not find what it should.
     #[arg(long, value_name = "FILE")]
     pub search_log: Option<PathBuf>,
+    /// Widen the written annotations over every seed the program was run on, held-out ones
+    /// included (the artifact's `execute_and_update`), so that `run --check-annotations` holds
+    /// there; otherwise they are the conditions the search inferred.
+    #[arg(long)]
+    pub widen: bool,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -279,6 +284,7 @@ where
         accept: None,
         imports: Vec::new(),
         search_log,
+        widen: a.widen,
     };
     let make = |seed: u64| D::at_seed(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {

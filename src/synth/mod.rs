@@ -87,6 +87,11 @@ pub struct Config {
     pub imports: Vec<String>,
     /// Told of every pop of the completer's queue, in order (`regusc synth --search-log`).
     pub search_log: Option<SearchLog>,
+    /// Before the solution is written, widen its calls' conditions over every seed it was run on
+    /// (search, check and held-out seeds): the artifact's `execute_and_update`, which its
+    /// curriculum applies to each program, so that the annotations hold on all of them.
+    /// Otherwise they are what the search inferred.
+    pub widen: bool,
 }
 
 impl Config {
@@ -126,6 +131,7 @@ impl Default for Config {
             accept: None,
             imports: Vec::new(),
             search_log: None,
+            widen: false,
         }
     }
 }
@@ -561,6 +567,17 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             .as_ref()
             .is_none_or(|v| validation.success_rate > v.success_rate);
         if better {
+            let source = if cfg.widen {
+                let seeds = search_seeds
+                    .iter()
+                    .chain(&result.check_seeds)
+                    .copied()
+                    .chain(cfg.holdout_range());
+                replay(&mut program, vocab, seeds.map(make));
+                render(&names, &program, info, &cfg.imports, true)
+            } else {
+                source
+            };
             result.source = Some(source.clone());
             result.best_source = Some(source);
             result.search_seeds = search_seeds.clone();

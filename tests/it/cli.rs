@@ -517,6 +517,46 @@ fn synth_search_log_has_every_pop() {
     assert!(stderr(&o).contains("error[E0503]"), "{}", stderr(&o));
 }
 
+/// `--widen`: the annotations are widened over every seed the program ran on, so that
+/// `run --check-annotations` holds on the held-out seeds too; the program is the same.
+#[test]
+fn synth_widen_makes_the_annotations_hold_on_held_out_seeds() {
+    let d = scratch("widen");
+    let args = [
+        "synth",
+        "--env",
+        "karel",
+        "--task",
+        "maze",
+        "--holdout",
+        "100",
+    ];
+    let plain = stdout(&regusc(&args));
+    let path = d.join("maze.regus").display().to_string();
+    let mut with = args.to_vec();
+    with.extend(["--widen", "--out", path.as_str()]);
+    let o = regusc(&with);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let widened = std::fs::read_to_string(&path).expect("written");
+    let body = |t: &str| {
+        t.lines()
+            .filter(|l| !l.trim_start().starts_with("//") && !l.trim_start().starts_with('@'))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(body(&plain), body(&widened), "only the annotations differ");
+    for seed in (100_000..100_100).step_by(5) {
+        let o = regusc(&[
+            "run",
+            &path,
+            "--seed",
+            &seed.to_string(),
+            "--check-annotations",
+        ]);
+        assert_eq!(code(&o), 0, "seed {seed}: {}", stderr(&o));
+    }
+}
+
 #[test]
 fn synth_writes_a_program_that_runs() {
     let d = scratch("synth");
