@@ -507,7 +507,10 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
                     size: prog::actions(p.prog),
                     stop: stop_text(p.stop),
                     children: p.children,
-                    program: names.source(p.prog, false),
+                    program: {
+                        let text = names.source(p.prog, false);
+                        crate::fmt::format_source(&text).unwrap_or(text)
+                    },
                 })
             }
         });
