@@ -98,9 +98,9 @@ struct Step {
     /// Conditionals on demand may also go before the `if`s that precede the call (the
     /// artifact's case 1; default false).
     branch_before_ifs: Option<bool>,
-    /// Later uses the solution must serve too (the artifact's post-conditions): with its
-    /// `lift` object replaced by `object`, it must end facing that object (or at `task`'s goal)
-    /// on `seeds` of `task`, never out of fuel.
+    /// Later uses the solution must serve too (the artifact's post-conditions): the lifted skill,
+    /// called on `object`, must end facing it (or at `task`'s goal) on `seeds` of `task`, never
+    /// out of fuel.
     #[serde(default)]
     also: Vec<Also>,
 }
@@ -113,7 +113,7 @@ struct Also {
     seeds: String,
 }
 
-#[derive(Deserialize, Debug)]
+#[derive(Deserialize, Debug, Clone)]
 #[serde(deny_unknown_fields)]
 struct LiftSpec {
     name: String,
@@ -125,6 +125,18 @@ struct LiftSpec {
     /// A predicate (`present`): the task's run ends once it holds of the object, and the lifted
     /// skill returns once it holds of its parameter (`roomGet(key)` stops facing the key).
     until: Option<String>,
+}
+
+impl LiftSpec {
+    fn how(&self) -> lift::Lift<'_> {
+        lift::Lift {
+            name: &self.name,
+            object: &self.object,
+            param: &self.param,
+            ty: &self.ty,
+            until: self.until.as_deref(),
+        }
+    }
 }
 
 fn default_param() -> String {
@@ -437,26 +449,13 @@ where
             }
             let lib = out.clone();
             let env_name = info.name;
-            let lift = (
-                lift.name.clone(),
-                lift.object.clone(),
-                lift.param.clone(),
-                lift.ty.clone(),
-                lift.until.clone(),
-            );
+            let spec = lift.clone();
             cfg.accept = Some(synth::Accept(std::sync::Arc::new(move |source: &str| {
                 // The skill as later tasks will call it: lifted (with its stops), on `object`.
-                let (name, object, param, ty, until) = &lift;
-                let how = lift::Lift {
-                    name,
-                    object,
-                    param,
-                    ty,
-                    until: until.as_deref(),
-                };
-                let Ok(module) = lift::lift(source, &how) else {
+                let Ok(module) = lift::lift(source, &spec.how()) else {
                     return false;
                 };
+                let name = &spec.name;
                 later.iter().all(|(t, object, seeds)| {
                     let text = format!(
                         "{module}\n{name}({object});\n@pre(present({object}))\nturnLeft();\n"
@@ -583,14 +582,7 @@ where
             return 1;
         }
         if let Some(l) = &step.lift {
-            let how = lift::Lift {
-                name: &l.name,
-                object: &l.object,
-                param: &l.param,
-                ty: &l.ty,
-                until: l.until.as_deref(),
-            };
-            let module = match lift::lift(source, &how) {
+            let module = match lift::lift(source, &l.how()) {
                 Ok(m) => m,
                 Err(e) => {
                     return bad(
