@@ -35,6 +35,9 @@ pub struct DomainInfo {
     pub aliases: &'static [(&'static str, &'static str)],
     /// Pairs of skills that undo each other; the synthesizer never puts one right after the other.
     pub inverse_skills: &'static [(&'static str, &'static str)],
+    /// Skills after which a predicate on the same objects always holds (`put(marker)` makes
+    /// `present(marker)` true): facts the synthesizer may use to keep a loop from ending itself.
+    pub establishes: &'static [(&'static str, &'static str)],
 }
 
 impl DomainInfo {

@@ -37,6 +37,9 @@ pub struct SynthArgs {
     /// Completer pops per sketch (default 500; seeder and doorKey: 600, or 3500 with two loops).
     #[arg(long)]
     pub pops: Option<usize>,
+    /// Completer pops per sketch with two or more loops (default: as `--pops`; seeder: 3500).
+    #[arg(long, value_name = "N")]
+    pub multi_loop_pops: Option<usize>,
     /// The weight of program size against reward (default 0.04; seeder and doorKey: 0.2).
     #[arg(long)]
     pub lambda: Option<f64>,
@@ -77,10 +80,22 @@ pub struct SynthArgs {
     /// asked for doorKey and lost to a bug in its settings (default false).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub unit_holes: Option<bool>,
+    /// Sketches put a unit hole, one skill call, between two loops that follow each other
+    /// (default false).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub unit_between_loops: Option<bool>,
+    /// The tree search tries loops one after the other before loops inside loops (default
+    /// false, the artifact's order).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub sequence_first: Option<bool>,
     /// A sub-goal counts only where a statement outside every loop reaches it (default false, the
     /// artifact's way).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub subgoal_top_level: Option<bool>,
+    /// No skill inside a loop's body that always makes the loop's exit condition true: no
+    /// `put(marker)` inside `while (not present(marker))` (default false, the artifact's way).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub keep_loop_exits: Option<bool>,
     /// Run every candidate from the start, as the artifact does, instead of going on from where
     /// its parent's runs paused (the same programs, more environment steps; for measurements).
     #[arg(long)]
@@ -233,6 +248,9 @@ where
         params.pops = p;
         params.pops_multi_loop = p;
     }
+    if let Some(p) = a.multi_loop_pops {
+        params.pops_multi_loop = p;
+    }
     if let Some(l) = a.lambda {
         params.lambda = l;
     }
@@ -245,6 +263,9 @@ where
     }
     if let Some(on) = a.subgoal_top_level {
         params.subgoal_top_level = on;
+    }
+    if let Some(on) = a.keep_loop_exits {
+        params.keep_loop_exits = on;
     }
     let (log, search_log) = match &a.search_log {
         None => (None, None),
@@ -275,6 +296,8 @@ where
         sub_goals: defaults.sub_goals,
         checks: a.checks.unwrap_or(defaults.checks),
         unit_holes: a.unit_holes.unwrap_or(defaults.unit_holes),
+        unit_between_loops: a.unit_between_loops.unwrap_or(defaults.unit_between_loops),
+        sequence_first: a.sequence_first.unwrap_or(defaults.sequence_first),
         cp: a.cp.unwrap_or(defaults.cp),
         uct: match a.uct {
             UctArg::Best => synth::mcts::UctValue::Best,

@@ -48,6 +48,7 @@ pub static KAREL: DomainInfo = DomainInfo {
         ("turn_right", "turnRight()"),
     ],
     inverse_skills: &[("turnLeft", "turnRight"), ("pickUp", "put")],
+    establishes: &[("put", "present")],
 };
 
 const FRONT_IS_CLEAR: Id = 0;

@@ -84,6 +84,7 @@ pub static MINIGRID: DomainInfo = DomainInfo {
         ("pickUp", "pickup"),
     ],
     inverse_skills: &[("turnLeft", "turnRight"), ("pickup", "drop")],
+    establishes: &[],
 };
 
 const FRONT_IS_CLEAR: Id = 0;

@@ -71,6 +71,11 @@ pub struct Params {
     /// program's parts run one after the other, as the paper's doorKey program does (a loop that
     /// reached it would go on where the next part should begin). Off: the artifact's way.
     pub subgoal_top_level: bool,
+    /// A loop's body never calls a skill that always makes the loop's exit condition true: no
+    /// `put(marker)` anywhere inside `while (not present(marker))` (the domain says which skill
+    /// makes which predicate true). A loop that marks its own exit stops where it happens to
+    /// be, on a cell it passed before, not where the task needs it. Off: the artifact's way.
+    pub keep_loop_exits: bool,
 }
 
 /// The control structures a hole may become, besides skill calls.
@@ -100,6 +105,7 @@ impl Default for Params {
             stage_pops: None,
             subgoal_top_level: false,
             branch_before_ifs: false,
+            keep_loop_exits: false,
         }
     }
 }
@@ -137,6 +143,9 @@ pub struct Env<'a, D> {
     pub goals: &'a [f64],
     /// Pairs of action indices that undo each other (`turnLeft`/`turnRight`, `pickUp`/`put`).
     pub inverse: &'a [(u16, u16)],
+    /// Per action, the predicate instances it always makes true, a bit each
+    /// ([`Params::keep_loop_exits`]); may be empty.
+    pub establishes: &'a [u64],
     /// Initial states a program must also reach each goal on before it counts (before the search
     /// moves on to the next goal, or as the solution); the first that fails joins the search
     /// seeds instead. Empty: the artifact's way.
@@ -721,7 +730,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     .collect();
                 if self.params.branch_before_ifs {
                     let n = self.env.table.instances.len();
-                    let actions = self.actions(None, rng);
+                    let actions = self.actions(None, Some((&c.prog, path)), rng);
                     for at in rules::lazybranch_points(&c.prog, path) {
                         out.extend(
                             rules::action_lazybranch_at(&c.prog, path, &at, *state, n, &actions)
@@ -736,10 +745,26 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         }
     }
 
-    /// The actions in a seeded shuffled order, without the one that undoes `previous`.
-    fn actions(&self, previous: Option<u16>, rng: &mut ChaCha8Rng) -> Vec<u16> {
+    /// The actions in a seeded shuffled order, without the one that undoes `previous`, and, with
+    /// [`Params::keep_loop_exits`], without those that would end a loop enclosing `at` (a path
+    /// into `prog`).
+    fn actions(
+        &self,
+        previous: Option<u16>,
+        at: Option<(&[Stmt], &Path)>,
+        rng: &mut ChaCha8Rng,
+    ) -> Vec<u16> {
         let mut all: Vec<u16> = (0..self.env.table.actions.len() as u16).collect();
         all.shuffle(rng);
+        if let Some((prog, path)) = at.filter(|_| self.params.keep_loop_exits) {
+            let exits = prog::loop_exits(prog, path);
+            all.retain(|&a| {
+                self.env
+                    .establishes
+                    .get(a as usize)
+                    .is_none_or(|&m| m & exits == 0)
+            });
+        }
         if let Some(p) = previous {
             all.retain(|&a| {
                 !self
@@ -778,7 +803,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             !parent.is_empty() && matches!(prog::stmt_at(&mut probe, parent), Some(Stmt::If { .. }))
         };
         let mut out = Vec::new();
-        for a in self.actions(previous, rng) {
+        for a in self.actions(previous, Some((prog, path)), rng) {
             let mut child = prog.to_vec();
             if let Some((block, i)) = prog::block_at(&mut child, path) {
                 let call = Stmt::Act {
@@ -850,7 +875,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     ) -> Vec<Vec<Stmt>> {
         let n = self.env.table.instances.len();
         let mut out: Vec<Vec<Stmt>> = rules::if_erase(prog, path, state, n).into_iter().collect();
-        let actions = self.actions(None, rng);
+        let actions = self.actions(None, Some((prog, path)), rng);
         out.extend(rules::action_lazybranch(prog, path, state, n, &actions));
         out
     }

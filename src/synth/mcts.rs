@@ -83,6 +83,37 @@ pub fn children(s: &[Sk], literals: &[Lit], max_loops: usize, unit: bool) -> Vec
     out
 }
 
+/// [`children`], but a sketch whose top level still ends in `S` grows there first: loops one
+/// after the other (`while (a) { S }; while (b) { S }; S`) come before loops inside loops, which
+/// wait until the top level is closed by `C`. For tasks whose parts run in turn (doorKey: a
+/// loop to the key, then one to the target).
+pub fn children_sequence_first(
+    s: &[Sk],
+    literals: &[Lit],
+    max_loops: usize,
+    unit: bool,
+) -> Vec<Vec<Sk>> {
+    if s.last() != Some(&Sk::S) {
+        return children(s, literals, max_loops, unit);
+    }
+    let head = &s[..s.len() - 1];
+    let mut out = Vec::new();
+    if loops(s) < max_loops {
+        for &l in literals {
+            let mut c = head.to_vec();
+            let production = [Sk::U, Sk::While(l, vec![Sk::S]), Sk::S];
+            c.extend_from_slice(&production[usize::from(!unit)..]);
+            out.push(c);
+        }
+    }
+    if head.iter().any(|x| matches!(x, Sk::While(..))) {
+        let mut c = head.to_vec();
+        c.push(Sk::C);
+        out.push(c);
+    }
+    out
+}
+
 /// What a rollout of the sketch completes: every `S` taken as `C` (rollouts are cached by it).
 pub fn rollout_key(s: &[Sk]) -> Vec<Sk> {
     s.iter()
@@ -111,6 +142,30 @@ pub fn to_program(s: &[Sk]) -> Vec<Stmt> {
                 }
             }
         }
+    }
+    out
+}
+
+/// A unit hole between every two loops that follow each other (`while (a) { .. } ??1 while (b)
+/// { .. }`): the one skill call that takes the agent from the first loop's end to the second's
+/// start (doorKey's `pickUp(marker)`), where the artifact's `set_unit` puts one before every
+/// loop, the first too.
+pub fn units_between_loops(block: Vec<Stmt>) -> Vec<Stmt> {
+    let mut out: Vec<Stmt> = Vec::with_capacity(block.len() + 1);
+    for stmt in block {
+        let stmt = match stmt {
+            Stmt::While { cond, body } => {
+                if matches!(out.last(), Some(Stmt::While { .. })) {
+                    out.push(Stmt::Hole(HoleKind::Unit));
+                }
+                Stmt::While {
+                    cond,
+                    body: units_between_loops(body),
+                }
+            }
+            other => other,
+        };
+        out.push(stmt);
     }
     out
 }
@@ -146,6 +201,8 @@ pub struct Tree {
     pub max_loops: usize,
     /// Sketches put a unit hole before every loop.
     pub unit: bool,
+    /// Grow the top level first ([`children_sequence_first`]).
+    pub sequence_first: bool,
     /// Weight of the depth in the score (the artifact's `cost_ratio`).
     pub depth_weight: f64,
     /// The exploration constant Cp.
@@ -169,6 +226,7 @@ impl Tree {
             literals,
             max_loops,
             unit: false,
+            sequence_first: false,
             depth_weight: 0.2,
             cp: 0.2,
             value: UctValue::Best,
@@ -179,7 +237,12 @@ impl Tree {
         if self.nodes[n].children.is_some() {
             return;
         }
-        let kids = children(
+        let grow = if self.sequence_first {
+            children_sequence_first
+        } else {
+            children
+        };
+        let kids = grow(
             &self.nodes[n].sketch,
             &self.literals,
             self.max_loops,
@@ -338,6 +401,74 @@ mod tests {
         let p = to_program(&kids[0]);
         assert!(matches!(p[0], Stmt::Hole(HoleKind::Unit)));
         assert!(matches!(p[1], Stmt::While { .. }));
+    }
+
+    #[test]
+    fn sequence_first_grows_the_top_level_before_loop_bodies() {
+        let l = lits();
+        let root = vec![Sk::S];
+        // The root is the same either way.
+        assert_eq!(
+            children_sequence_first(&root, &l, 3, false),
+            children(&root, &l, 3, false)
+        );
+        let one = vec![Sk::While(l[0], vec![Sk::S]), Sk::S];
+        let kids = children_sequence_first(&one, &l, 3, false);
+        // Every literal for a second loop after the first, and `C` closing the top level; the
+        // first loop's body is still `S`.
+        assert_eq!(kids.len(), 5);
+        for k in &kids[..4] {
+            assert!(matches!(
+                k.as_slice(),
+                [Sk::While(_, b), Sk::While(_, c), Sk::S] if b == &vec![Sk::S] && c == &vec![Sk::S]
+            ));
+        }
+        assert_eq!(kids[4], vec![Sk::While(l[0], vec![Sk::S]), Sk::C]);
+        // Once the top level is closed, the bodies grow as before.
+        assert_eq!(
+            children_sequence_first(&kids[4], &l, 3, false),
+            children(&kids[4], &l, 3, false)
+        );
+        // The leftmost rule would have grown the body first.
+        assert!(children(&one, &l, 3, false)
+            .iter()
+            .all(|k| matches!(&k[0], Sk::While(_, b) if b != &vec![Sk::S])));
+    }
+
+    #[test]
+    fn unit_holes_between_loops_only() {
+        let l = lits();
+        let sk = vec![
+            Sk::While(
+                l[0],
+                vec![Sk::While(l[1], vec![Sk::C]), Sk::While(l[2], vec![Sk::C])],
+            ),
+            Sk::While(l[3], vec![Sk::C]),
+            Sk::C,
+        ];
+        let p = units_between_loops(to_program(&sk));
+        // Top level: loop, unit, loop, hole; none before the first loop.
+        assert!(matches!(
+            p.as_slice(),
+            [
+                Stmt::While { .. },
+                Stmt::Hole(HoleKind::Unit),
+                Stmt::While { .. },
+                Stmt::Hole(HoleKind::Block)
+            ]
+        ));
+        // Inside the first loop's body too, between its two loops.
+        let Stmt::While { body, .. } = &p[0] else {
+            unreachable!()
+        };
+        assert!(matches!(
+            body.as_slice(),
+            [
+                Stmt::While { .. },
+                Stmt::Hole(HoleKind::Unit),
+                Stmt::While { .. }
+            ]
+        ));
     }
 
     #[test]

@@ -74,6 +74,12 @@ pub struct Config {
     /// Sketches put a unit hole (one skill call) before every loop: the artifact's `set_unit`,
     /// which it asks for doorKey but loses to a bug in its settings (`regus-karel.md` §7).
     pub unit_holes: bool,
+    /// Sketches put a unit hole (one skill call) between two loops that follow each other, and
+    /// nowhere else (doorKey's `pickUp(marker)` between its two loops).
+    pub unit_between_loops: bool,
+    /// The tree search grows a sketch's top level before its loop bodies: loops in sequence
+    /// before loops in loops ([`mcts::children_sequence_first`]).
+    pub sequence_first: bool,
     /// The exploration constant Cp of the tree search.
     pub cp: f64,
     /// What a sketch node's score is made of.
@@ -125,6 +131,8 @@ impl Default for Config {
             sub_goals: Vec::new(),
             checks: 0,
             unit_holes: false,
+            unit_between_loops: false,
+            sequence_first: false,
             cp: 0.2,
             uct: UctValue::Best,
             cancel: None,
@@ -263,6 +271,7 @@ pub struct Vocabulary {
     pub actions: Vec<Action>,
     pub inverse: Vec<(u16, u16)>,
     inverse_names: &'static [(&'static str, &'static str)],
+    establish_names: &'static [(&'static str, &'static str)],
     /// Instances left out of the abstract state, a bit each (the artifact leaves `has_key` out
     /// of LockedRoom's): conditions may test them, inferred conditions never mention them.
     pub unobserved: u64,
@@ -299,6 +308,7 @@ impl Vocabulary {
             actions,
             inverse: Vec::new(),
             inverse_names: info.inverse_skills,
+            establish_names: info.establishes,
             unobserved: 0,
         };
         v.index_inverses();
@@ -370,6 +380,7 @@ impl Vocabulary {
             actions: Vec::new(),
             inverse: Vec::new(),
             inverse_names: self.inverse_names,
+            establish_names: self.establish_names,
             unobserved: 0,
         };
         for p in predicates {
@@ -402,6 +413,30 @@ impl Vocabulary {
 
     pub fn literals(&self) -> Vec<Lit> {
         prog::literals(self.instances.len())
+    }
+
+    /// Per action, the predicate instances it always makes true, a bit each (the domain's
+    /// `establishes`: `put(marker)` makes `present(marker)` true). Procedure calls make none.
+    pub fn establishes(&self) -> Vec<u64> {
+        self.actions
+            .iter()
+            .map(|a| {
+                if a.call.is_some() {
+                    return 0;
+                }
+                let Some(args) = a.text.strip_prefix(a.name.as_str()) else {
+                    return 0;
+                };
+                self.establish_names
+                    .iter()
+                    .filter(|(skill, _)| *skill == a.name)
+                    .filter_map(|(_, pred)| {
+                        let name = format!("{pred}{args}");
+                        self.instance_names.iter().position(|n| *n == name)
+                    })
+                    .fold(0, |m, i| m | 1 << i)
+            })
+            .collect()
     }
 
     fn names(&self) -> Names<'_> {
@@ -473,6 +508,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         cancelled: false,
     };
     let names = vocab.names();
+    let establishes = vocab.establishes();
     for round in 0..cfg.rounds.max(1) {
         result.rounds = round + 1;
         let starts: Vec<D> = search_seeds.iter().map(|&s| make(s)).collect();
@@ -519,6 +555,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             table: &table,
             goals: &goals,
             inverse: &vocab.inverse,
+            establishes: &establishes,
             checks: &checks,
             accept: accept.as_ref().map(|f| f as &complete::AcceptFn),
             on_pop: on_pop.as_ref().map(|f| f as &complete::PopFn),
@@ -683,6 +720,7 @@ fn search<D: Domain + Clone + Send + Sync>(
         std::collections::VecDeque::from([vec![Sk::S]]);
     let mut tree = Tree::new(vocab.literals(), cfg.max_loops);
     tree.unit = cfg.unit_holes;
+    tree.sequence_first = cfg.sequence_first;
     tree.cp = cfg.cp;
     tree.value = cfg.uct;
     let mut cache: HashMap<Vec<Sk>, f64> = HashMap::new();
@@ -709,7 +747,10 @@ fn search<D: Domain + Clone + Send + Sync>(
             (Some(n), tree.nodes[n].sketch.clone())
         };
         let key = mcts::rollout_key(&sketch);
-        let program = mcts::to_program(&sketch);
+        let mut program = mcts::to_program(&sketch);
+        if cfg.unit_between_loops {
+            program = mcts::units_between_loops(program);
+        }
         let reward = match cache.get(&key) {
             Some(r) => *r,
             None => {

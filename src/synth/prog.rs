@@ -225,6 +225,35 @@ pub fn block_at<'a>(
     Some((block, last as usize))
 }
 
+/// The exit conditions of the loops enclosing the statement at `path`, as the instances they
+/// wait for, a bit each: `while (not p) { .. }` ends when `p` holds. (A loop on a positive
+/// literal waits for its instance to be false, which no skill is known to make true.)
+pub fn loop_exits(prog: &[Stmt], path: &[(u16, u8)]) -> u64 {
+    let mut exits = 0;
+    let mut block = prog;
+    for &(i, which) in path.split_last().map_or(&[][..], |(_, outer)| outer) {
+        block = match block.get(i as usize) {
+            Some(Stmt::While { cond, body }) => {
+                if cond.negated {
+                    exits |= 1 << cond.inst;
+                }
+                body
+            }
+            Some(Stmt::If {
+                then, otherwise, ..
+            }) => {
+                if which == 0 {
+                    then
+                } else {
+                    otherwise
+                }
+            }
+            _ => break,
+        };
+    }
+    exits
+}
+
 /// The statement a path leads to.
 pub fn stmt_at<'a>(prog: &'a mut Vec<Stmt>, path: &[(u16, u8)]) -> Option<&'a mut Stmt> {
     let (block, i) = block_at(prog, path)?;

@@ -403,3 +403,49 @@ fn unobserved_predicates_stay_out_of_inferred_conditions_and_new_ones_start_fals
     }
     assert_eq!(v.instances_outside(&v.instance_names[1..]), 1);
 }
+
+#[test]
+fn the_domain_says_which_skill_makes_which_predicate_true_and_loops_say_what_ends_them() {
+    let v = vocab();
+    let marker = inst(&v, "present(marker)");
+    let est = v.establishes();
+    assert_eq!(est.len(), v.actions.len());
+    for (i, a) in v.actions.iter().enumerate() {
+        let want = if a.text == "put(marker)" {
+            1 << marker
+        } else {
+            0
+        };
+        assert_eq!(est[i], want, "{}", a.text);
+    }
+    // `while (not present(marker)) { if (leftIsClear()) { ?? } }`: the hole's loop ends on
+    // present(marker); a loop on a positive literal is not counted.
+    let left = inst(&v, "leftIsClear()");
+    let prog = vec![Stmt::While {
+        cond: Lit {
+            inst: marker,
+            negated: true,
+        },
+        body: vec![Stmt::If {
+            cond: Lit {
+                inst: left,
+                negated: false,
+            },
+            then: vec![Stmt::Hole(HoleKind::Block)],
+            otherwise: Vec::new(),
+        }],
+    }];
+    assert_eq!(
+        super::prog::loop_exits(&prog, &[(0, 0), (0, 0), (0, 0)]),
+        1 << marker
+    );
+    assert_eq!(super::prog::loop_exits(&prog, &[(1, 0)]), 0);
+    let positive = vec![Stmt::While {
+        cond: Lit {
+            inst: left,
+            negated: false,
+        },
+        body: vec![Stmt::Hole(HoleKind::Block)],
+    }];
+    assert_eq!(super::prog::loop_exits(&positive, &[(0, 0), (0, 0)]), 0);
+}

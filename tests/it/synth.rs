@@ -242,6 +242,45 @@ fn closing_loops_that_would_end_completes_the_general_seeder_sketch() {
     );
 }
 
+#[test]
+fn a_loop_keeping_its_exit_never_marks_it_itself() {
+    // fourCorners' artifact program (seed 2000) puts its markers inside `while (not
+    // present(marker))`. With `keep_loop_exits` no `put(marker)` may go in that loop, so the
+    // one-loop sketch cannot be completed; a loop on `leftIsClear()` may still put them.
+    let sketch_of = |text: &str| {
+        let mut s = Session::with_env("karel");
+        s.options.sketch = true;
+        let id = s.add_source("sketch.regus", text);
+        let ir = s.compile(id).program.expect("a sketch");
+        let vocab = Vocabulary::new(&ir.declarations, &KAREL);
+        synth::sketch_from_ir(&ir, &vocab).expect("loops and holes")
+    };
+    let marker = sketch_of("while (not present(marker)) {\n    ??\n}\n??\n");
+    let left = sketch_of("while (leftIsClear()) {\n    ??\n}\n??\n");
+    let cfg = |sketch: &Vec<synth::prog::Stmt>, keep: bool| {
+        let mut c = Config {
+            sketch: Some(sketch.clone()),
+            rounds: 1,
+            ..config()
+        };
+        c.params.keep_loop_exits = keep;
+        c
+    };
+    let source = run_synth(Task::FourCorners, &cfg(&marker, false))
+        .source
+        .expect("the artifact's way");
+    let body = plain(&source);
+    let in_loop = &body[body.find("while").expect("a loop")..body.rfind('}').expect("its end")];
+    assert!(in_loop.contains("put(marker);"), "{source}");
+    let kept = run_synth(Task::FourCorners, &cfg(&marker, true));
+    assert!(kept.source.is_none(), "{:?}", kept.source);
+    assert!(kept.counters.programs > 0);
+    let source = run_synth(Task::FourCorners, &cfg(&left, true))
+        .source
+        .expect("a loop on leftIsClear() may put markers");
+    assert!(plain(&source).contains("put(marker);"), "{source}");
+}
+
 /// `synth::exec` (the synthesizer's runs) and `eval` (the interpreter) agree: on every library program
 /// the synthesizer can express, the same reward, fuel and stop on 50 seeds.
 #[test]
