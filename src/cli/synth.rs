@@ -88,6 +88,15 @@ pub struct SynthArgs {
     /// false, the artifact's order).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub sequence_first: Option<bool>,
+    /// The tree search tries unvisited sketches in the order of the reward their newest loop's
+    /// condition earned as a sketch's only loop, the artifact's `cond_cost` (default false).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub condition_prior: Option<bool>,
+    /// A round after the first completes the last round's sketch before searching the tree
+    /// again (default true for Karel, false for MiniGrid; false: every round searches from the
+    /// root).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub keep_sketch: Option<bool>,
     /// A sub-goal counts only where a statement outside every loop reaches it (default false, the
     /// artifact's way).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
@@ -298,6 +307,8 @@ where
         unit_holes: a.unit_holes.unwrap_or(defaults.unit_holes),
         unit_between_loops: a.unit_between_loops.unwrap_or(defaults.unit_between_loops),
         sequence_first: a.sequence_first.unwrap_or(defaults.sequence_first),
+        keep_sketch: a.keep_sketch.unwrap_or(defaults.keep_sketch),
+        condition_prior: a.condition_prior.unwrap_or(defaults.condition_prior),
         cp: a.cp.unwrap_or(defaults.cp),
         uct: match a.uct {
             UctArg::Best => synth::mcts::UctValue::Best,

@@ -27,8 +27,11 @@ pub fn vocabulary() -> Vocabulary {
 /// 47 s; with the artifact's settings 79.8% after 30 s and 94% after 400 s). Every task also checks
 /// a solution on 50 more seeds inside the completer, which goes on searching from the first that
 /// fails (measured, one round each: maze 40% held-out without, 100% with, in 0.4 s instead of 8
-/// rounds and 1.0 s; seeder 4.7 s instead of 17 s; the other tasks unchanged). Not doorKey: with
-/// them it reaches no program within 60 s, without them a 76%-general one).
+/// rounds and 1.0 s; seeder 4.7 s instead of 17 s; the other tasks unchanged). A round after
+/// the first completes the sketch that solved the one before first (`keep_sketch`: seeder 1.9 s
+/// instead of 4.9 s, the same held-out success).
+///
+/// doorKey's deviations (see [`door_key`]) make it the paper's two loops in sequence.
 pub fn config(task: Task) -> Config {
     let mut params = Params::default();
     if matches!(task, Task::Seeder | Task::DoorKey) {
@@ -37,22 +40,51 @@ pub fn config(task: Task) -> Config {
         params.pops_multi_loop = 3500;
     }
     params.close_exiting_loops = task == Task::Seeder;
-    Config {
+    let cfg = Config {
         cp: if task == Task::Seeder { 1.0 } else { 0.2 },
         seeds: if task == Task::Harvester { 1 } else { 5 },
-        checks: if matches!(task, Task::Harvester | Task::DoorKey) {
-            0
-        } else {
-            50
-        },
+        checks: if task == Task::Harvester { 0 } else { 50 },
+        keep_sketch: true,
         params,
-        sub_goals: if task == Task::DoorKey {
-            vec![0.5]
-        } else {
-            Vec::new()
-        },
         ..Config::default()
+    };
+    if task == Task::DoorKey {
+        door_key(cfg)
+    } else {
+        cfg
     }
+}
+
+/// doorKey: the artifact's sub-goals, the key (0.5) and then the target, with the named
+/// deviations that make its search find the paper's program of two loops in sequence, one to the
+/// key and one to the target, general on the held-out seeds (measured on search seed 0, one
+/// round: 100% of 1000 held-out seeds in 78 s; the artifact's settings: 76% after 30 s):
+/// - a sub-goal counts only where a statement outside every loop reaches it
+///   (`subgoal_top_level`), and a later stage gives the search back to the sub-goal's queue after
+///   20,000 pops (`stage_pops`): the first loop the search finds is not always one after which
+///   the target can be reached within the fuel (the sixth was, on seed 0);
+/// - no `put(marker)` inside `while (not present(marker))` (`keep_loop_exits`): a second loop
+///   that drops a marker stops on it later (37 of 41 failures, 95.9% → 99.8% on the two-loop
+///   sketch);
+/// - one skill call between two loops (`unit_between_loops`; the artifact asks for a unit hole
+///   before every loop, `set_unit`, and loses it to a bug in its settings);
+/// - the tree search tries loops in sequence before loops in loops (`sequence_first`), and
+///   unvisited sketches in the order their newest loop's condition earned alone
+///   (`condition_prior`, the artifact's `cond_cost`): 9 rollouts instead of 16 (603 s);
+/// - 150,000 pops for a sketch with two loops (the right one took 122,000) and 1000 check seeds
+///   (with 50, a program that passes them still fails 2–3% of the held-out seeds: the search
+///   tries thousands and keeps the first that passes).
+pub fn door_key(mut cfg: Config) -> Config {
+    cfg.sub_goals = vec![0.5];
+    cfg.checks = 1000;
+    cfg.unit_between_loops = true;
+    cfg.sequence_first = true;
+    cfg.condition_prior = true;
+    cfg.params.pops_multi_loop = 150_000;
+    cfg.params.stage_pops = Some(20_000);
+    cfg.params.subgoal_top_level = true;
+    cfg.params.keep_loop_exits = true;
+    cfg
 }
 
 /// The initial state of `task` for a seed.

@@ -31,6 +31,32 @@ pub fn loops(s: &[Sk]) -> usize {
         .sum()
 }
 
+/// The conditions of a sketch's loops, in order.
+fn conditions(s: &[Sk]) -> Vec<Lit> {
+    let mut out = Vec::new();
+    for x in s {
+        if let Sk::While(l, b) = x {
+            out.push(*l);
+            out.extend(conditions(b));
+        }
+    }
+    out
+}
+
+/// The condition in `child` that `parent` does not have (a production adds one loop at most).
+fn newest(parent: &[Lit], child: &[Lit]) -> Option<Lit> {
+    let mut rest = parent.to_vec();
+    for l in child {
+        match rest.iter().position(|p| p == l) {
+            Some(i) => {
+                rest.remove(i);
+            }
+            None => return Some(*l),
+        }
+    }
+    None
+}
+
 /// Whether the sketch still has a nonterminal `??S`.
 pub fn has_s(s: &[Sk]) -> bool {
     s.iter().any(|x| match x {
@@ -203,6 +229,12 @@ pub struct Tree {
     pub unit: bool,
     /// Grow the top level first ([`children_sequence_first`]).
     pub sequence_first: bool,
+    /// Unvisited siblings are tried in the order of the reward their newest loop's condition
+    /// earned as the only loop of a sketch (the artifact's `cond_cost`, which it uses for
+    /// cleanHouse alone); otherwise at random.
+    pub condition_prior: bool,
+    /// The best rollout reward of a one-loop sketch on each condition.
+    cond_value: std::collections::HashMap<Lit, f64>,
     /// Weight of the depth in the score (the artifact's `cost_ratio`).
     pub depth_weight: f64,
     /// The exploration constant Cp.
@@ -227,6 +259,8 @@ impl Tree {
             max_loops,
             unit: false,
             sequence_first: false,
+            condition_prior: false,
+            cond_value: std::collections::HashMap::new(),
             depth_weight: 0.2,
             cp: 0.2,
             value: UctValue::Best,
@@ -305,10 +339,23 @@ impl Tree {
                     .map(|&k| loops(&self.nodes[k].sketch))
                     .min()
                     .unwrap_or(0);
-                let cheapest: Vec<usize> = unvisited
+                let mut cheapest: Vec<usize> = unvisited
                     .into_iter()
                     .filter(|&k| loops(&self.nodes[k].sketch) == fewest)
                     .collect();
+                if self.condition_prior {
+                    let parent = conditions(&self.nodes[n].sketch);
+                    let value = |k: usize| {
+                        newest(&parent, &conditions(&self.nodes[k].sketch))
+                            .and_then(|l| self.cond_value.get(&l).copied())
+                            .unwrap_or(0.0)
+                    };
+                    let top = cheapest
+                        .iter()
+                        .map(|&k| value(k))
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    cheapest.retain(|&k| value(k) >= top);
+                }
                 return cheapest.choose(rng).copied();
             }
             let parent_visits = f64::from(self.nodes[n].visits.max(1));
@@ -326,6 +373,17 @@ impl Tree {
                 .copied()
                 .max_by(|&a, &b| score(a).total_cmp(&score(b)).then(b.cmp(&a)))
                 .unwrap_or(kids[0]);
+        }
+    }
+
+    /// Note a rollout of `sketch`: a sketch with one loop gives its condition a value
+    /// ([`Tree::condition_prior`]).
+    pub fn note_rollout(&mut self, sketch: &[Sk], reward: f64) {
+        if loops(sketch) == 1 {
+            if let Some(&l) = conditions(sketch).first() {
+                let v = self.cond_value.entry(l).or_insert(reward);
+                *v = v.max(reward);
+            }
         }
     }
 
@@ -433,6 +491,48 @@ mod tests {
         assert!(children(&one, &l, 3, false)
             .iter()
             .all(|k| matches!(&k[0], Sk::While(_, b) if b != &vec![Sk::S])));
+    }
+
+    #[test]
+    fn a_conditions_one_loop_reward_orders_unvisited_siblings() {
+        let l = lits();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut t = Tree::new(l.clone(), 3);
+        t.condition_prior = true;
+        t.sequence_first = true;
+        // The root's children, one loop each: condition l[2] earns the most.
+        for _ in 0..4 {
+            let n = t.select(&mut rng).expect("a node");
+            let sk = t.nodes[n].sketch.clone();
+            let reward = if sk[0] == Sk::While(l[2], vec![Sk::S]) {
+                0.5
+            } else {
+                0.1
+            };
+            t.note_rollout(&rollout_key(&sk), reward);
+            t.backpropagate(n, reward);
+        }
+        // Below the best child, after its cached `C` child, the second loop on l[2] comes
+        // first among the four unvisited two-loop sketches.
+        let n = t.select(&mut rng).expect("a node");
+        assert_eq!(
+            t.nodes[n].sketch,
+            vec![Sk::While(l[2], vec![Sk::S]), Sk::C],
+            "fewest loops first"
+        );
+        t.backpropagate(n, 0.5);
+        let n = t.select(&mut rng).expect("a node");
+        assert_eq!(
+            t.nodes[n].sketch,
+            vec![
+                Sk::While(l[2], vec![Sk::S]),
+                Sk::While(l[2], vec![Sk::S]),
+                Sk::S
+            ]
+        );
+        // Nothing learnt about a condition: ties at random, as before.
+        assert_eq!(newest(&[l[0]], &[l[0], l[1]]), Some(l[1]));
+        assert_eq!(newest(&[l[0]], &[l[0]]), None);
     }
 
     #[test]

@@ -80,6 +80,16 @@ pub struct Config {
     /// The tree search grows a sketch's top level before its loop bodies: loops in sequence
     /// before loops in loops ([`mcts::children_sequence_first`]).
     pub sequence_first: bool,
+    /// The tree search tries unvisited sketches in the order of the reward their newest loop's
+    /// condition earned as a sketch's only loop (the artifact's `cond_cost`, which it uses for
+    /// cleanHouse alone).
+    pub condition_prior: bool,
+    /// A round after the first completes the sketch that solved the round before first, and
+    /// searches the tree only when that fails: the failing held-out seed joins the search seeds
+    /// and the search goes on from where it succeeded. Off: every round searches from the root.
+    /// On for the Karel tasks (seeder: 1.9 s instead of 4.9 s); not for MiniGrid's lockedRoom,
+    /// which it keeps on a sketch that only ever reaches 96.7%.
+    pub keep_sketch: bool,
     /// The exploration constant Cp of the tree search.
     pub cp: f64,
     /// What a sketch node's score is made of.
@@ -133,6 +143,8 @@ impl Default for Config {
             unit_holes: false,
             unit_between_loops: false,
             sequence_first: false,
+            condition_prior: false,
+            keep_sketch: false,
             cp: 0.2,
             uct: UctValue::Best,
             cancel: None,
@@ -509,6 +521,8 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     };
     let names = vocab.names();
     let establishes = vocab.establishes();
+    // The sketch that solved the last round (tree strategies only).
+    let mut solved_by: Option<Vec<Stmt>> = None;
     for round in 0..cfg.rounds.max(1) {
         result.rounds = round + 1;
         let starts: Vec<D> = search_seeds.iter().map(|&s| make(s)).collect();
@@ -572,12 +586,17 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             &env,
             vocab,
             cfg,
+            solved_by.as_deref().filter(|_| cfg.keep_sketch),
             &mut rng,
             &mut counters,
             &stop,
             started,
             &mut report,
         );
+        let found = found.map(|(program, sketch)| {
+            solved_by = sketch;
+            program
+        });
         result.rollouts += rollouts;
         result.counters = counters;
         let Some(mut program) = found else {
@@ -667,18 +686,23 @@ fn validation(rewards: Vec<f64>, cfg: &Config, search_seeds: &[u64], goal: f64) 
     }
 }
 
-/// One round of tree search: (solution, best reward, best program, rollouts).
+/// A solution, and the tree's sketch it completes (`None` without a tree).
+type Solved = (Vec<Stmt>, Option<Vec<Stmt>>);
+
+/// One round of tree search: (solution, best reward, best program, rollouts). `first`: a sketch
+/// to complete before the tree search (the one that solved the last round).
 #[allow(clippy::too_many_arguments)]
 fn search<D: Domain + Clone + Send + Sync>(
     env: &Env<'_, D>,
     vocab: &Vocabulary,
     cfg: &Config,
+    first: Option<&[Stmt]>,
     rng: &mut ChaCha8Rng,
     counters: &mut Counters,
     stop: &Budget,
     started: Instant,
     progress: &mut dyn FnMut(&Progress),
-) -> (Option<Vec<Stmt>>, f64, Option<Vec<Stmt>>, usize) {
+) -> (Option<Solved>, f64, Option<Vec<Stmt>>, usize) {
     let single = match cfg.strategy {
         _ if cfg.sketch.is_some() => cfg.sketch.clone().map(|s| (s, cfg.params)),
         Strategy::EnumR | Strategy::EnumS => Some((
@@ -705,7 +729,7 @@ fn search<D: Domain + Clone + Send + Sync>(
             elapsed: started.elapsed(),
         });
         let best = if c.solution.is_some() { 1.0 } else { c.best };
-        return (c.solution, best, c.best_program, 1);
+        return (c.solution.map(|p| (p, None)), best, c.best_program, 1);
     }
     let params = match cfg.strategy {
         Strategy::SketEnumR => complete::Params {
@@ -721,12 +745,34 @@ fn search<D: Domain + Clone + Send + Sync>(
     let mut tree = Tree::new(vocab.literals(), cfg.max_loops);
     tree.unit = cfg.unit_holes;
     tree.sequence_first = cfg.sequence_first;
+    tree.condition_prior = cfg.condition_prior;
     tree.cp = cfg.cp;
     tree.value = cfg.uct;
     let mut cache: HashMap<Vec<Sk>, f64> = HashMap::new();
     let mut rollouts = 0;
     let mut best = 0.0f64;
     let mut best_program = None;
+    if let Some(sketch) = first {
+        rollouts += 1;
+        let c = complete::complete(sketch.to_vec(), env, params, rng, counters, stop);
+        if let Some(s) = c.solution {
+            progress(&Progress {
+                round: 1,
+                rollouts,
+                best: 1.0,
+                counters: *counters,
+                elapsed: started.elapsed(),
+            });
+            return (
+                Some((s, Some(sketch.to_vec()))),
+                1.0,
+                c.best_program,
+                rollouts,
+            );
+        }
+        best = c.best;
+        best_program = c.best_program;
+    }
     let mut guard = 0;
     while rollouts < cfg.rollouts && guard < cfg.rollouts * 20 + 100 {
         guard += 1;
@@ -772,7 +818,7 @@ fn search<D: Domain + Clone + Send + Sync>(
                         counters: *counters,
                         elapsed: started.elapsed(),
                     });
-                    return (Some(s), 1.0, best_program, rollouts);
+                    return (Some((s, Some(program))), 1.0, best_program, rollouts);
                 }
                 cache.insert(key, b);
                 progress(&Progress {
@@ -786,6 +832,7 @@ fn search<D: Domain + Clone + Send + Sync>(
             }
         };
         if let Some(n) = n {
+            tree.note_rollout(&mcts::rollout_key(&sketch), reward);
             tree.backpropagate(n, reward);
             if !mcts::has_s(&sketch) {
                 // A terminal sketch: rolling it out again would teach nothing.

@@ -159,6 +159,43 @@ fn held_out_failures_join_the_search_seeds() {
 }
 
 #[test]
+fn a_later_round_completes_the_sketch_that_solved_the_last_one_first() {
+    // The maze of the test above. With `keep_sketch` a round after the first begins by
+    // completing the sketch whose completion solved the round before; without it, the tree
+    // search begins again at the root.
+    use std::sync::{Arc, Mutex};
+    let run = |keep: bool| {
+        let firsts: Arc<Mutex<Vec<(usize, String)>>> = Arc::default();
+        let log = firsts.clone();
+        let cfg = Config {
+            seeds: 1,
+            rounds: 2,
+            keep_sketch: keep,
+            search_log: Some(synth::SearchLog(Arc::new(move |p: &synth::LoggedPop| {
+                if p.pop == 1 {
+                    log.lock().expect("log").push((p.round, p.program.clone()));
+                }
+            }))),
+            ..config()
+        };
+        let r = run_synth(Task::Maze, &cfg);
+        assert!(r.rounds > 1);
+        let firsts = firsts.lock().expect("log").clone();
+        // The sketch that solved round 1, and the first one round 2 completes.
+        let solved = firsts.iter().rev().find(|(round, _)| *round == 1).cloned();
+        let next = firsts.iter().find(|(round, _)| *round == 2).cloned();
+        (solved.expect("round 1").1, next.expect("round 2").1)
+    };
+    let (solved, next) = run(true);
+    assert_eq!(next, solved);
+    let (solved, next) = run(false);
+    assert_ne!(
+        next, solved,
+        "a fresh round starts at the root's first child"
+    );
+}
+
+#[test]
 fn an_exhausted_budget_is_reported_as_partial() {
     let cfg = Config {
         rollouts: 1,
