@@ -556,9 +556,10 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     /// goal.
     fn failing_check(&mut self, prog: &[Stmt]) -> Option<usize> {
         let goal = self.goal - 1e-9;
+        // A forced run leaves the program as it is: one copy serves every check.
+        let mut copy = prog.to_vec();
         for i in 0..self.checks.len() {
             let mut d = self.staged(&self.checks[i]);
-            let mut copy = prog.to_vec();
             let run = exec::run(&mut copy, &mut d, self.env.table, Mode::Forced);
             self.counters.env_steps += run.skills;
             if run.reward < goal || self.misplaced(&run) {
