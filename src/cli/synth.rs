@@ -34,10 +34,12 @@ pub struct SynthArgs {
     /// Sketch rollouts at most (per round).
     #[arg(long, default_value_t = 1000)]
     pub rollouts: usize,
-    /// Completer pops per sketch (default 500; seeder and doorKey: 600, or 3500 with two loops).
+    /// Completer pops per sketch (default 500; seeder and doorKey: 600, or with two loops 3500 for
+    /// seeder and 150000 for doorKey); sets `--multi-loop-pops` too.
     #[arg(long)]
     pub pops: Option<usize>,
-    /// Completer pops per sketch with two or more loops (default: as `--pops`; seeder: 3500).
+    /// Completer pops per sketch with two or more loops (default: as `--pops`; seeder 3500,
+    /// doorKey 150000).
     #[arg(long, value_name = "N")]
     pub multi_loop_pops: Option<usize>,
     /// The weight of program size against reward (default 0.04; seeder and doorKey: 0.2).
@@ -69,11 +71,11 @@ pub struct SynthArgs {
     pub close_exiting_loops: Option<bool>,
     /// A program must also reach each goal (doorKey: the key, then the target) on this many more
     /// seeds before it counts; the first that fails joins the search seeds and the search goes on
-    /// (default 50 for the Karel tasks but harvester and doorKey; 0 is the artifact's way).
+    /// (default 50 for the Karel tasks, 1000 for doorKey, 0 for harvester; 0 is the artifact's way).
     #[arg(long, value_name = "N")]
     pub checks: Option<usize>,
     /// Let a later stage give the search back to the sub-goal's queue after this many pops
-    /// without reaching its goal (default: never, the artifact's way).
+    /// without reaching its goal (default: never, the artifact's way; doorKey 20000).
     #[arg(long, value_name = "N")]
     pub stage_pops: Option<usize>,
     /// Sketches put a unit hole, one skill call, before every loop: the artifact's `set_unit`,
@@ -81,15 +83,16 @@ pub struct SynthArgs {
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub unit_holes: Option<bool>,
     /// Sketches put a unit hole, one skill call, between two loops that follow each other
-    /// (default false).
+    /// (default false; true for doorKey).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub unit_between_loops: Option<bool>,
     /// The tree search tries loops one after the other before loops inside loops (default
-    /// false, the artifact's order).
+    /// false, the artifact's order; true for doorKey).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub sequence_first: Option<bool>,
     /// The tree search tries unvisited sketches in the order of the reward their newest loop's
-    /// condition earned as a sketch's only loop, the artifact's `cond_cost` (default false).
+    /// condition earned as a sketch's only loop, the artifact's `cond_cost` (default false; true
+    /// for doorKey).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub condition_prior: Option<bool>,
     /// A round after the first completes the last round's sketch before searching the tree
@@ -98,11 +101,12 @@ pub struct SynthArgs {
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub keep_sketch: Option<bool>,
     /// A sub-goal counts only where a statement outside every loop reaches it (default false, the
-    /// artifact's way).
+    /// artifact's way; true for doorKey).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub subgoal_top_level: Option<bool>,
     /// No skill inside a loop's body that always makes the loop's exit condition true: no
-    /// `put(marker)` inside `while (not present(marker))` (default false, the artifact's way).
+    /// `put(marker)` inside `while (not present(marker))` (default false, the artifact's way;
+    /// true for doorKey).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub keep_loop_exits: Option<bool>,
     /// Run every candidate from the start, as the artifact does, instead of going on from where
