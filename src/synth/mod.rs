@@ -756,13 +756,7 @@ fn search<D: Domain + Clone + Send + Sync>(
         rollouts += 1;
         let c = complete::complete(sketch.to_vec(), env, params, rng, counters, stop);
         if let Some(s) = c.solution {
-            progress(&Progress {
-                round: 1,
-                rollouts,
-                best: 1.0,
-                counters: *counters,
-                elapsed: started.elapsed(),
-            });
+            report(progress, rollouts, 1.0, counters, started);
             return (
                 Some((s, Some(sketch.to_vec()))),
                 1.0,
@@ -811,23 +805,11 @@ fn search<D: Domain + Clone + Send + Sync>(
                     best_program = bp.or(best_program);
                 }
                 if let Some(s) = solution {
-                    progress(&Progress {
-                        round: 1,
-                        rollouts,
-                        best: 1.0,
-                        counters: *counters,
-                        elapsed: started.elapsed(),
-                    });
+                    report(progress, rollouts, 1.0, counters, started);
                     return (Some((s, Some(program))), 1.0, best_program, rollouts);
                 }
                 cache.insert(key, b);
-                progress(&Progress {
-                    round: 1,
-                    rollouts,
-                    best,
-                    counters: *counters,
-                    elapsed: started.elapsed(),
-                });
+                report(progress, rollouts, best, counters, started);
                 b
             }
         };
@@ -841,6 +823,23 @@ fn search<D: Domain + Clone + Send + Sync>(
         }
     }
     (None, best, best_program, rollouts)
+}
+
+/// Tell the progress display where one round's tree search stands.
+fn report(
+    progress: &mut dyn FnMut(&Progress),
+    rollouts: usize,
+    best: f64,
+    counters: &Counters,
+    started: Instant,
+) {
+    progress(&Progress {
+        round: 1,
+        rollouts,
+        best,
+        counters: *counters,
+        elapsed: started.elapsed(),
+    });
 }
 
 /// A program as canonical ReGuS: the domain import, the library imports, the statements (annotated
