@@ -634,11 +634,52 @@ fn synth_writes_a_program_that_runs() {
         &["--threads", "0"],
         &["--uct", "median"],
         &["--close-exiting-loops", "maybe"],
+        &["--keep-loop-exits", "maybe"],
+        &["--multi-loop-pops", "-3"],
+        &["--keep-sketch", "sometimes"],
     ] {
         let mut args = vec!["synth", "--task", "maze"];
         args.extend_from_slice(bad);
         assert_eq!(code(&regusc(&args)), 2, "{bad:?}");
     }
+}
+
+#[test]
+fn synth_keep_loop_exits_through_the_binary() {
+    // fourCorners' artifact program puts its markers inside `while (not present(marker))`:
+    // `--keep-loop-exits` forbids that, so this sketch has no completion with it.
+    let d = scratch("synth-exits");
+    let sketch = write(
+        &d,
+        "marker.sketch.regus",
+        "while (not present(marker)) {\n    ??\n}\n??\n",
+    );
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "synth",
+            "--task",
+            "fourCorners",
+            "--sketch",
+            &sketch,
+            "--rounds",
+            "1",
+            "--holdout",
+            "50",
+            "--format",
+            "json",
+        ];
+        args.extend_from_slice(extra);
+        let o = regusc(&args);
+        json(&o)
+    };
+    let plain = run(&[]);
+    assert_eq!(plain["found"], true, "{plain}");
+    assert!(plain["program"]
+        .as_str()
+        .is_some_and(|p| p.contains("put(marker);")));
+    let kept = run(&["--keep-loop-exits"]);
+    assert_eq!(kept["found"], false, "{kept}");
+    assert!(kept["programs_evaluated"].as_u64().is_some_and(|n| n > 0));
 }
 
 #[test]
