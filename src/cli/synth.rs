@@ -83,16 +83,16 @@ pub struct SynthArgs {
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub unit_holes: Option<bool>,
     /// Sketches put a unit hole, one skill call, between two loops that follow each other
-    /// (default false; true for doorKey).
+    /// (default false; true for doorKey; the tree search's sketches only, not `--sketch`).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub unit_between_loops: Option<bool>,
     /// The tree search tries loops one after the other before loops inside loops (default
-    /// false, the artifact's order; true for doorKey).
+    /// false, the artifact's order; true for doorKey; `regus` and `sket+enum-r` only).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub sequence_first: Option<bool>,
     /// The tree search tries unvisited sketches in the order of the reward their newest loop's
     /// condition earned as a sketch's only loop, the artifact's `cond_cost` (default false; true
-    /// for doorKey).
+    /// for doorKey; `regus` and `sket+enum-r` only).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub condition_prior: Option<bool>,
     /// A round after the first completes the last round's sketch before searching the tree

@@ -20,16 +20,16 @@ pub fn vocabulary() -> Vocabulary {
 }
 
 /// The artifact's settings for `task` (spec/synthesis.md): λ 0.2 and 600/3500 pops for seeder and
-/// doorKey, one search seed for the deterministic harvester, doorKey's sub-goal 0.5. seeder also
+/// doorKey (doorKey: 150,000 with two loops), one search seed for the deterministic harvester, doorKey's sub-goal 0.5. seeder also
 /// gets two named deviations: loop bodies may end where the loop would exit without having moved
 /// the agent (its general program starts by turning until the left is clear), and Cp 1.0, so that
 /// the tree search reaches two-loop sketches (measured: 100% held-out in 17 s; with Cp 1.0 alone in
-/// 47 s; with the artifact's settings 79.8% after 30 s and 94% after 400 s). Every task also checks
-/// a solution on 50 more seeds inside the completer, which goes on searching from the first that
+/// 47 s; with the artifact's settings 79.8% after 30 s and 94% after 400 s). Every task but
+/// harvester also checks a solution on 50 more seeds (doorKey 1000) inside the completer, which goes on searching from the first that
 /// fails (measured, one round each: maze 40% held-out without, 100% with, in 0.4 s instead of 8
 /// rounds and 1.0 s; seeder 4.7 s instead of 17 s; the other tasks unchanged). A round after
-/// the first completes the sketch that solved the one before first (`keep_sketch`: seeder 1.9 s
-/// instead of 4.9 s, the same held-out success).
+/// the first completes the sketch that solved the one before first (`keep_sketch`: seeder 1.8 s
+/// instead of 4.7 s, the same held-out success).
 ///
 /// doorKey's deviations (see [`door_key`]) make it the paper's two loops in sequence.
 pub fn config(task: Task) -> Config {
@@ -58,7 +58,8 @@ pub fn config(task: Task) -> Config {
 /// doorKey: the artifact's sub-goals, the key (0.5) and then the target, with the named
 /// deviations that make its search find the paper's program of two loops in sequence, one to the
 /// key and one to the target, general on the held-out seeds (measured on search seed 0, one
-/// round: 100% of 1000 held-out seeds in 78 s; the artifact's settings: 76% after 30 s):
+/// round: 100% of 1000 held-out seeds in 43 s, `cargo bench --bench synth`; the artifact's
+/// settings: 76% after 30 s):
 /// - a sub-goal counts only where a statement outside every loop reaches it
 ///   (`subgoal_top_level`), and a later stage gives the search back to the sub-goal's queue after
 ///   20,000 pops (`stage_pops`): the first loop the search finds is not always one after which
@@ -70,7 +71,8 @@ pub fn config(task: Task) -> Config {
 ///   before every loop, `set_unit`, and loses it to a bug in its settings);
 /// - the tree search tries loops in sequence before loops in loops (`sequence_first`), and
 ///   unvisited sketches in the order their newest loop's condition earned alone
-///   (`condition_prior`, the artifact's `cond_cost`): 9 rollouts instead of 16 (603 s);
+///   (`condition_prior`, the artifact's `cond_cost`): 9 rollouts instead of 16 (603 s with
+///   `sequence_first` alone);
 /// - 150,000 pops for a sketch with two loops (the right one took 122,000) and 1000 check seeds
 ///   (with 50, a program that passes them still fails 2–3% of the held-out seeds: the search
 ///   tries thousands and keeps the first that passes).

@@ -496,41 +496,41 @@ mod tests {
     #[test]
     fn a_conditions_one_loop_reward_orders_unvisited_siblings() {
         let l = lits();
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
-        let mut t = Tree::new(l.clone(), 3);
-        t.condition_prior = true;
-        t.sequence_first = true;
-        // The root's children, one loop each: condition l[2] earns the most.
-        for _ in 0..4 {
+        // The sibling chosen after the root's children, with and without the prior.
+        let second_loop = |prior: bool, seed: u64| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let mut t = Tree::new(l.clone(), 3);
+            t.condition_prior = prior;
+            t.sequence_first = true;
+            // The root's children, one loop each: condition l[2] earns the most.
+            for _ in 0..4 {
+                let n = t.select(&mut rng).expect("a node");
+                let sk = t.nodes[n].sketch.clone();
+                let reward = if sk[0] == Sk::While(l[2], vec![Sk::S]) {
+                    0.5
+                } else {
+                    0.1
+                };
+                t.note_rollout(&rollout_key(&sk), reward);
+                t.backpropagate(n, reward);
+            }
+            // Below the best child: first its `C` child (fewest loops), then a second loop.
             let n = t.select(&mut rng).expect("a node");
-            let sk = t.nodes[n].sketch.clone();
-            let reward = if sk[0] == Sk::While(l[2], vec![Sk::S]) {
-                0.5
-            } else {
-                0.1
-            };
-            t.note_rollout(&rollout_key(&sk), reward);
-            t.backpropagate(n, reward);
-        }
-        // Below the best child, after its cached `C` child, the second loop on l[2] comes
-        // first among the four unvisited two-loop sketches.
-        let n = t.select(&mut rng).expect("a node");
-        assert_eq!(
-            t.nodes[n].sketch,
-            vec![Sk::While(l[2], vec![Sk::S]), Sk::C],
-            "fewest loops first"
-        );
-        t.backpropagate(n, 0.5);
-        let n = t.select(&mut rng).expect("a node");
-        assert_eq!(
-            t.nodes[n].sketch,
-            vec![
-                Sk::While(l[2], vec![Sk::S]),
-                Sk::While(l[2], vec![Sk::S]),
-                Sk::S
-            ]
-        );
-        // Nothing learnt about a condition: ties at random, as before.
+            assert_eq!(t.nodes[n].sketch, vec![Sk::While(l[2], vec![Sk::S]), Sk::C]);
+            t.backpropagate(n, 0.5);
+            let n = t.select(&mut rng).expect("a node");
+            match t.nodes[n].sketch.as_slice() {
+                [Sk::While(a, _), Sk::While(b, _), Sk::S] if *a == l[2] => *b,
+                other => panic!("not a second loop: {other:?}"),
+            }
+        };
+        // With the prior, the second loop is on l[2] whatever the random ties; without it, the
+        // four conditions come in a random order.
+        let with: Vec<Lit> = (0..12).map(|seed| second_loop(true, seed)).collect();
+        assert!(with.iter().all(|&c| c == l[2]), "{with:?}");
+        let without: std::collections::HashSet<Lit> =
+            (0..12).map(|seed| second_loop(false, seed)).collect();
+        assert!(without.len() > 1, "{without:?}");
         assert_eq!(newest(&[l[0]], &[l[0], l[1]]), Some(l[1]));
         assert_eq!(newest(&[l[0]], &[l[0]]), None);
     }

@@ -84,11 +84,11 @@ pub struct Config {
     /// condition earned as a sketch's only loop (the artifact's `cond_cost`, which it uses for
     /// cleanHouse alone).
     pub condition_prior: bool,
-    /// A round after the first completes the sketch that solved the round before first, and
-    /// searches the tree only when that fails: the failing held-out seed joins the search seeds
-    /// and the search goes on from where it succeeded. Off: every round searches from the root.
-    /// On for the Karel tasks (seeder: 1.9 s instead of 4.9 s); not for MiniGrid's lockedRoom,
-    /// which it keeps on a sketch that only ever reaches 96.7%.
+    /// A round after the first completes the sketch that solved the round before first (with
+    /// the failing held-out seed among the search seeds now), and searches the tree from the
+    /// root only when that fails. Off: every round searches from the root. On for the Karel
+    /// tasks (seeder: 1.8 s instead of 4.7 s); not for MiniGrid, where it kept lockedRoom on a
+    /// sketch that only ever reached 96.7%.
     pub keep_sketch: bool,
     /// The exploration constant Cp of the tree search.
     pub cp: f64,
@@ -522,7 +522,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     let names = vocab.names();
     let establishes = vocab.establishes();
     // The sketch that solved the last round (tree strategies only).
-    let mut solved_by: Option<Vec<Stmt>> = None;
+    let mut solved_by: Option<Vec<Sk>> = None;
     for round in 0..cfg.rounds.max(1) {
         result.rounds = round + 1;
         let starts: Vec<D> = search_seeds.iter().map(|&s| make(s)).collect();
@@ -686,8 +686,8 @@ fn validation(rewards: Vec<f64>, cfg: &Config, search_seeds: &[u64], goal: f64) 
     }
 }
 
-/// A solution, and the tree's sketch it completes (`None` without a tree).
-type Solved = (Vec<Stmt>, Option<Vec<Stmt>>);
+/// A solution, and the tree's sketch it completes, as rolled out (`None` without a tree).
+type Solved = (Vec<Stmt>, Option<Vec<Sk>>);
 
 /// One round of tree search: (solution, best reward, best program, rollouts). `first`: a sketch
 /// to complete before the tree search (the one that solved the last round).
@@ -696,7 +696,7 @@ fn search<D: Domain + Clone + Send + Sync>(
     env: &Env<'_, D>,
     vocab: &Vocabulary,
     cfg: &Config,
-    first: Option<&[Stmt]>,
+    first: Option<&[Sk]>,
     rng: &mut ChaCha8Rng,
     counters: &mut Counters,
     stop: &Budget,
@@ -749,23 +749,31 @@ fn search<D: Domain + Clone + Send + Sync>(
     tree.cp = cfg.cp;
     tree.value = cfg.uct;
     let mut cache: HashMap<Vec<Sk>, f64> = HashMap::new();
+    // What a rollout of a sketch completes.
+    let rollout_program = |key: &[Sk]| {
+        let program = mcts::to_program(key);
+        if cfg.unit_between_loops {
+            mcts::units_between_loops(program)
+        } else {
+            program
+        }
+    };
     let mut rollouts = 0;
     let mut best = 0.0f64;
     let mut best_program = None;
-    if let Some(sketch) = first {
+    // The sketch of the last round first; where it fails, the tree search never completes it
+    // again this round (it is in the cache).
+    if let Some(key) = first.filter(|_| cfg.rollouts > 0) {
         rollouts += 1;
-        let c = complete::complete(sketch.to_vec(), env, params, rng, counters, stop);
+        let c = complete::complete(rollout_program(key), env, params, rng, counters, stop);
         if let Some(s) = c.solution {
             report(progress, rollouts, 1.0, counters, started);
-            return (
-                Some((s, Some(sketch.to_vec()))),
-                1.0,
-                c.best_program,
-                rollouts,
-            );
+            return (Some((s, Some(key.to_vec()))), 1.0, c.best_program, rollouts);
         }
         best = c.best;
         best_program = c.best_program;
+        cache.insert(key.to_vec(), c.best);
+        report(progress, rollouts, best, counters, started);
     }
     let mut guard = 0;
     while rollouts < cfg.rollouts && guard < cfg.rollouts * 20 + 100 {
@@ -787,10 +795,7 @@ fn search<D: Domain + Clone + Send + Sync>(
             (Some(n), tree.nodes[n].sketch.clone())
         };
         let key = mcts::rollout_key(&sketch);
-        let mut program = mcts::to_program(&sketch);
-        if cfg.unit_between_loops {
-            program = mcts::units_between_loops(program);
-        }
+        let program = rollout_program(&key);
         let reward = match cache.get(&key) {
             Some(r) => *r,
             None => {
@@ -806,7 +811,7 @@ fn search<D: Domain + Clone + Send + Sync>(
                 }
                 if let Some(s) = solution {
                     report(progress, rollouts, 1.0, counters, started);
-                    return (Some((s, Some(program))), 1.0, best_program, rollouts);
+                    return (Some((s, Some(key))), 1.0, best_program, rollouts);
                 }
                 cache.insert(key, b);
                 report(progress, rollouts, best, counters, started);

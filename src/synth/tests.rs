@@ -439,7 +439,22 @@ fn the_domain_says_which_skill_makes_which_predicate_true_and_loops_say_what_end
         super::prog::loop_exits(&prog, &[(0, 0), (0, 0), (0, 0)]),
         1 << marker
     );
+    // The loop itself, and a statement after it, are not inside it.
+    assert_eq!(super::prog::loop_exits(&prog, &[(0, 0)]), 0);
     assert_eq!(super::prog::loop_exits(&prog, &[(1, 0)]), 0);
+    // `if (leftIsClear()) { } else { while (not present(marker)) { ?? } }`: through the `else`.
+    let in_else = vec![Stmt::If {
+        cond: Lit {
+            inst: left,
+            negated: false,
+        },
+        then: Vec::new(),
+        otherwise: prog.clone(),
+    }];
+    let into = [(0, 1), (0, 0), (0, 0), (0, 0)];
+    assert_eq!(super::prog::loop_exits(&in_else, &into), 1 << marker);
+    // The same path through the `then` branch leads nowhere: no loop on the way.
+    assert_eq!(super::prog::loop_exits(&in_else, &[(0, 0), (0, 0)]), 0);
     let positive = vec![Stmt::While {
         cond: Lit {
             inst: left,

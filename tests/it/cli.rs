@@ -635,7 +635,7 @@ fn synth_writes_a_program_that_runs() {
         &["--uct", "median"],
         &["--close-exiting-loops", "maybe"],
         &["--keep-loop-exits", "maybe"],
-        &["--multi-loop-pops", "-3"],
+        &["--multi-loop-pops", "many"],
         &["--keep-sketch", "sometimes"],
     ] {
         let mut args = vec!["synth", "--task", "maze"];

@@ -306,16 +306,21 @@ fn a_loop_keeping_its_exit_never_marks_it_itself() {
     let source = run_synth(Task::FourCorners, &cfg(&marker, false))
         .source
         .expect("the artifact's way");
-    let body = plain(&source);
-    let in_loop = &body[body.find("while").expect("a loop")..body.rfind('}').expect("its end")];
-    assert!(in_loop.contains("put(marker);"), "{source}");
+    // The loop's body: from `while` to its closing brace, the first at the top level.
+    let in_loop = |source: &str| {
+        let body = plain(source);
+        let start = body.find("while").expect("a loop");
+        let end = start + body[start..].find("\n}").expect("its end");
+        body[start..end].to_string()
+    };
+    assert!(in_loop(&source).contains("put(marker);"), "{source}");
     let kept = run_synth(Task::FourCorners, &cfg(&marker, true));
     assert!(kept.source.is_none(), "{:?}", kept.source);
     assert!(kept.counters.programs > 0);
     let source = run_synth(Task::FourCorners, &cfg(&left, true))
         .source
         .expect("a loop on leftIsClear() may put markers");
-    assert!(plain(&source).contains("put(marker);"), "{source}");
+    assert!(in_loop(&source).contains("put(marker);"), "{source}");
 }
 
 /// `synth::exec` (the synthesizer's runs) and `eval` (the interpreter) agree: on every library program
