@@ -283,7 +283,8 @@ pub struct Vocabulary {
     pub actions: Vec<Action>,
     pub inverse: Vec<(u16, u16)>,
     inverse_names: &'static [(&'static str, &'static str)],
-    establish_names: &'static [(&'static str, &'static str)],
+    /// The domain's `establishes`, as (skill, predicate) host ids.
+    establish: Vec<(Id, Id)>,
     /// Instances left out of the abstract state, a bit each (the artifact leaves `has_key` out
     /// of LockedRoom's): conditions may test them, inferred conditions never mention them.
     pub unobserved: u64,
@@ -320,7 +321,11 @@ impl Vocabulary {
             actions,
             inverse: Vec::new(),
             inverse_names: info.inverse_skills,
-            establish_names: info.establishes,
+            establish: info
+                .establishes
+                .iter()
+                .filter_map(|(skill, pred)| Some((info.skill_id(skill)?, info.predicate_id(pred)?)))
+                .collect(),
             unobserved: 0,
         };
         v.index_inverses();
@@ -392,7 +397,7 @@ impl Vocabulary {
             actions: Vec::new(),
             inverse: Vec::new(),
             inverse_names: self.inverse_names,
-            establish_names: self.establish_names,
+            establish: self.establish.clone(),
             unobserved: 0,
         };
         for p in predicates {
@@ -436,17 +441,14 @@ impl Vocabulary {
                 if a.call.is_some() {
                     return 0;
                 }
-                let Some(args) = a.text.strip_prefix(a.name.as_str()) else {
-                    return 0;
-                };
-                self.establish_names
+                // The instances of a predicate the skill establishes, on the skill's objects.
+                self.instances
                     .iter()
-                    .filter(|(skill, _)| *skill == a.name)
-                    .filter_map(|(_, pred)| {
-                        let name = format!("{pred}{args}");
-                        self.instance_names.iter().position(|n| *n == name)
+                    .enumerate()
+                    .filter(|(_, (pred, args))| {
+                        *args == a.args && self.establish.contains(&(a.skill, *pred))
                     })
-                    .fold(0, |m, i| m | 1 << i)
+                    .fold(0, |m, (i, _)| m | 1 << i)
             })
             .collect()
     }
