@@ -46,18 +46,19 @@
 pub mod ast;
 pub mod check;
 pub mod cli;
-pub mod convert;
 pub mod diag;
 pub mod domain;
 pub mod eval;
 pub mod fmt;
 pub mod ir;
-pub mod karel;
+pub mod domains;
 pub mod lsp;
-pub mod minigrid;
 pub mod resolve;
 pub mod session;
 pub mod span;
 pub mod syntax;
 pub mod synth;
 pub mod worldtext;
+
+/// The domains at the crate root, as the embedding API names them (`regusc::karel::Karel`).
+pub use domains::{karel, minigrid};

@@ -18,8 +18,7 @@ pub const MAX_MODULES: usize = 1000;
 
 /// The domains this build of regusc knows.
 pub fn domains() -> &'static [&'static DomainInfo] {
-    static ALL: [&DomainInfo; 2] = [&crate::karel::KAREL, &crate::minigrid::MINIGRID];
-    &ALL
+    &crate::domains::ALL
 }
 
 /// The library modules of the standard library (besides the domains), by dotted name.

@@ -3,10 +3,10 @@
 //! The output goes to stdout: ReGuS in the canonical layout of `regusc fmt`, LEAPS as one line of
 //! single-spaced tokens `DEF run m( … m)`. Diagnostics are rendered against the input, exit 1. The same
 //! language on both sides reformats: ReGuS as `fmt` does, LEAPS through the ReGuS tree (so the output is
-//! wrapped in `DEF run m( … m)` and REPEAT is expanded, see `crate::convert`).
+//! wrapped in `DEF run m( … m)` and REPEAT is expanded, see `crate::domains::karel::leaps`).
 
 use super::{print_plain, Ctx};
-use crate::convert;
+use crate::domains::karel::leaps as convert;
 use crate::diag::{Diagnostic, IntoDiagnostic};
 use crate::span::SourceMap;
 use clap::ValueEnum;

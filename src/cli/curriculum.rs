@@ -4,7 +4,7 @@
 //! objects the description names). A rerun goes on from the programs already written.
 
 use super::env::Env;
-use super::run::{env_name, EnvName};
+use super::run::unknown_env;
 use super::{print_plain, Ctx, Format};
 use crate::diag::Diagnostic;
 use crate::session::Session;
@@ -179,11 +179,8 @@ pub fn curriculum(ctx: &Ctx, a: CurriculumArgs) -> u8 {
             return 2;
         }
     };
-    match env_name(ctx, &c.env) {
-        Ok(EnvName::Karel) => run_curriculum::<crate::karel::Karel>(ctx, &a, &c),
-        Ok(EnvName::MiniGrid) => run_curriculum::<crate::minigrid::MiniGrid>(ctx, &a, &c),
-        Err(code) => code,
-    }
+    crate::with_env!(c.env.as_str(), D => run_curriculum::<D>(ctx, &a, &c))
+        .unwrap_or_else(|| unknown_env(ctx, &c.env))
 }
 
 fn bad(ctx: &Ctx, msg: String, hint: &str) -> u8 {

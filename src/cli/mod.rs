@@ -33,7 +33,7 @@ macro_rules! errln {
 mod check;
 mod convert;
 mod curriculum;
-mod env;
+pub(crate) mod env;
 mod lsp;
 mod run;
 mod synth;

@@ -7,8 +7,6 @@ use crate::diag::{self, Diagnostic};
 use crate::domain::Termination;
 use crate::eval::{self, Limits, Outcome, Trace};
 use crate::ir::Program;
-use crate::karel::Karel;
-use crate::minigrid::MiniGrid;
 use crate::session::Session;
 use crate::span::FileId;
 use rayon::prelude::*;
@@ -135,23 +133,11 @@ where
     }
 }
 
-/// The environment named by `--env` of the commands that run no program file (`synth`, `world`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum EnvName {
-    Karel,
-    MiniGrid,
-}
-
-/// `--env` of `synth` and `world`; an unknown name is a usage error.
-pub(super) fn env_name(ctx: &Ctx, env: &str) -> Result<EnvName, u8> {
-    match env {
-        "karel" => Ok(EnvName::Karel),
-        "minigrid" => Ok(EnvName::MiniGrid),
-        _ => {
-            print_plain(ctx, &crate::session::unknown_env(env));
-            Err(2)
-        }
-    }
+/// `--env` of the commands that run no program file (`synth`, `world`, `curriculum`): an unknown
+/// name is a usage error.
+pub(super) fn unknown_env(ctx: &Ctx, env: &str) -> u8 {
+    print_plain(ctx, &crate::session::unknown_env(env));
+    2
 }
 
 /// `--task` of the commands that need one and run no program file (`synth`, `world`).
@@ -245,10 +231,9 @@ pub fn run(ctx: &Ctx, a: RunArgs) -> u8 {
         Ok(x) => x,
         Err(code) => return code,
     };
-    match program.domain.name {
-        "minigrid" => run_in::<MiniGrid>(ctx, a, s, program),
-        _ => run_in::<Karel>(ctx, a, s, program),
-    }
+    let name = program.domain.name;
+    crate::with_env!(name, D => run_in::<D>(ctx, a, s, program))
+        .expect("a compiled program's domain is registered")
 }
 
 fn run_in<D: Env>(ctx: &Ctx, a: RunArgs, mut s: Session, program: Program) -> u8
@@ -455,10 +440,9 @@ pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
         Ok(x) => x,
         Err(code) => return code,
     };
-    match program.domain.name {
-        "minigrid" => eval_in::<MiniGrid>(ctx, a, s, program),
-        _ => eval_in::<Karel>(ctx, a, s, program),
-    }
+    let name = program.domain.name;
+    crate::with_env!(name, D => eval_in::<D>(ctx, a, s, program))
+        .expect("a compiled program's domain is registered")
 }
 
 fn eval_in<D: Env>(ctx: &Ctx, a: EvalArgs, mut s: Session, program: Program) -> u8

@@ -1,7 +1,7 @@
 //! `regusc synth`: synthesize a program for a task from its rewards.
 
 use super::env::Env;
-use super::run::{env_name, required_task, EnvName};
+use super::run::{required_task, unknown_env};
 use super::{print_plain, Ctx, Format};
 use crate::diag::Diagnostic;
 use crate::session::Session;
@@ -181,11 +181,8 @@ impl From<StrategyArg> for synth::Strategy {
 }
 
 pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
-    match env_name(ctx, &a.env) {
-        Ok(EnvName::Karel) => synth_in::<crate::karel::Karel>(ctx, a),
-        Ok(EnvName::MiniGrid) => synth_in::<crate::minigrid::MiniGrid>(ctx, a),
-        Err(code) => code,
-    }
+    let env = a.env.clone();
+    crate::with_env!(env.as_str(), D => synth_in::<D>(ctx, a)).unwrap_or_else(|| unknown_env(ctx, &env))
 }
 
 fn synth_in<D: Env + Sync>(ctx: &Ctx, a: SynthArgs) -> u8

@@ -1,7 +1,7 @@
 //! `regusc world`: write a task's seeded initial state as a world file.
 
 use super::env::Env;
-use super::run::{env_name, required_task, EnvName};
+use super::run::{required_task, unknown_env};
 use super::{print_plain, Ctx};
 use crate::diag::Diagnostic;
 use std::path::PathBuf;
@@ -23,11 +23,8 @@ pub struct WorldArgs {
 }
 
 pub fn world(ctx: &Ctx, a: WorldArgs) -> u8 {
-    match env_name(ctx, &a.env) {
-        Ok(EnvName::Karel) => world_in::<crate::karel::Karel>(ctx, a),
-        Ok(EnvName::MiniGrid) => world_in::<crate::minigrid::MiniGrid>(ctx, a),
-        Err(code) => code,
-    }
+    let env = a.env.clone();
+    crate::with_env!(env.as_str(), D => world_in::<D>(ctx, a)).unwrap_or_else(|| unknown_env(ctx, &env))
 }
 
 fn world_in<D: Env>(ctx: &Ctx, a: WorldArgs) -> u8

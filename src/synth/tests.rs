@@ -6,7 +6,7 @@ use super::prog::{Abs, HoleKind, Lit, Stmt};
 use super::rules;
 use super::Vocabulary;
 use crate::domain::Domain;
-use crate::karel::{Karel, Task, World, KAREL};
+use crate::domains::karel::{Karel, Task, World, KAREL};
 use crate::session::Session;
 
 fn vocab() -> Vocabulary {
@@ -19,7 +19,7 @@ fn vocab() -> Vocabulary {
 /// A 4 × 5 interior room; the hero in its bottom-left corner, facing east.
 fn room() -> Karel {
     let mut w = World::new(6, 7);
-    w.set_hero(4, 1, crate::karel::Dir::East);
+    w.set_hero(4, 1, crate::domains::karel::Dir::East);
     let mut k = Karel::new(Task::FourCorners);
     k.reset_state(&w);
     k
@@ -319,7 +319,7 @@ fn a_library_procedure_runs_as_one_action() {
     assert_eq!(r.skills, 2);
     assert_eq!(k.steps(), 2);
     assert!(!k.predicate(
-        crate::karel::KAREL
+        crate::domains::karel::KAREL
             .predicate_id("leftIsClear")
             .expect("a predicate"),
         &[]

@@ -3,7 +3,7 @@
 //! converted programs on Karel.
 
 use regusc::ast::Module;
-use regusc::convert::{leaps_to_regus, parse_leaps, to_leaps, LeapsError};
+use regusc::karel::leaps::{leaps_to_regus, parse_leaps, to_leaps, LeapsError};
 use regusc::diag::IntoDiagnostic;
 use regusc::domain::Domain;
 use regusc::karel::{Karel, Task};

@@ -5,23 +5,12 @@
 //! cell, the garbage cells, ...) and counters, and is updated after each skill from the cell that changed,
 //! so that a skill step never scans the grid (topOff scans its bottom row, at most the grid's width).
 
+use super::task::Task;
 use super::world::{Dir, World, WorldError, WorldErrorKind, WorldSpans};
 use super::Board;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// A Karel task (`--task`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Task {
-    StairClimber,
-    FourCorners,
-    TopOff,
-    Maze,
-    CleanHouse,
-    Harvester,
-    Seeder,
-    DoorKey,
-}
 
 /// cleanHouse's fixed map.
 const CLEAN_HOUSE_MAP: [&str; 14] = [
@@ -49,36 +38,6 @@ const CLEAN_HOUSE_EXCLUDED: [(usize, usize); 6] =
 pub const DOOR_CELLS: [(usize, usize); 2] = [(2, 4), (3, 4)];
 
 impl Task {
-    pub const ALL: [Task; 8] = [
-        Task::StairClimber,
-        Task::FourCorners,
-        Task::TopOff,
-        Task::Maze,
-        Task::CleanHouse,
-        Task::Harvester,
-        Task::Seeder,
-        Task::DoorKey,
-    ];
-
-    /// The CLI name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Task::StairClimber => "stairClimber",
-            Task::FourCorners => "fourCorners",
-            Task::TopOff => "topOff",
-            Task::Maze => "maze",
-            Task::CleanHouse => "cleanHouse",
-            Task::Harvester => "harvester",
-            Task::Seeder => "seeder",
-            Task::DoorKey => "doorKey",
-        }
-    }
-
-    /// The task of a CLI name (exactly as [`Task::name`] spells it).
-    pub fn from_name(name: &str) -> Option<Task> {
-        Task::ALL.into_iter().find(|t| t.name() == name)
-    }
-
     /// The default fuel budget.
     pub fn max_steps(self) -> u64 {
         match self {

@@ -24,9 +24,9 @@
 //! Error codes are those of Karel world files where the problem is the same (`E0401`-`E0418`; the
 //! `hero` of Karel is the `agent` here), plus `E0419` for a bad `carrying` line.
 
-use super::tasks::Task;
+use super::task::Task;
 use crate::diag::{did_you_mean, Diagnostic, IntoDiagnostic};
-use crate::karel::Dir;
+use crate::domains::geom::Dir;
 use crate::span::{FileId, Span};
 use crate::worldtext::{self, Word};
 

@@ -280,7 +280,7 @@ pub fn svg(frames: &[World], animate: bool) -> String {
 mod tests {
     use super::*;
     use crate::domain::Domain;
-    use crate::karel::{Karel, Task, KAREL};
+    use crate::domains::karel::{Karel, Task, KAREL};
     use crate::span::FileId;
 
     fn world(text: &str) -> World {

@@ -5,12 +5,15 @@
 //! neighbour index is always in range) and keeps each task's score incrementally, so a skill costs a few
 //! nanoseconds.
 
+mod env;
 pub mod render;
+pub mod leaps;
 pub mod synth;
+pub mod task;
 pub mod tasks;
 pub mod world;
 
-pub use tasks::Task;
+pub use task::Task;
 pub use world::{resolve_task, Dir, World, WorldError, WorldErrorKind, WorldSpans};
 
 use crate::domain::{Domain, DomainInfo, Id, Termination};
@@ -19,7 +22,7 @@ use tasks::{Change, Scorer};
 /// The Karel domain's declarations; host ids are positions in these lists.
 pub static KAREL: DomainInfo = DomainInfo {
     name: "karel",
-    module: include_str!("../../stdlib/karel.regus"),
+    module: include_str!("../../../stdlib/karel.regus"),
     predicates: &["frontIsClear", "leftIsClear", "rightIsClear", "present"],
     skills: &["move", "turnLeft", "turnRight", "pickUp", "put"],
     objects: &["marker"],

@@ -23,84 +23,16 @@
 //! - `E0417` task mismatch: `task maze` in the file but `--task topOff` on the command line
 //! - `E0418` no task: neither the file (`task ...`) nor the command line names a task
 
-use super::tasks::Task;
+use super::task::Task;
+pub use crate::domains::geom::Dir;
 use crate::diag::{did_you_mean, Diagnostic, IntoDiagnostic};
 use crate::span::{FileId, Span};
 use crate::worldtext::{self, Word};
-use std::fmt;
 
 /// The largest number of rows or columns a world may have.
 pub const MAX_SIDE: usize = 1024;
 /// The largest `max_steps` a world file may set.
 pub const MAX_STEPS_CAP: u64 = 1_000_000_000;
-
-/// A facing of the hero.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Dir {
-    North,
-    East,
-    South,
-    West,
-}
-
-impl Dir {
-    /// Clockwise from north; `Dir::ALL[d.index()] == d`.
-    pub const ALL: [Dir; 4] = [Dir::North, Dir::East, Dir::South, Dir::West];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Dir::North => "north",
-            Dir::East => "east",
-            Dir::South => "south",
-            Dir::West => "west",
-        }
-    }
-
-    /// Parses `north`, `east`, `south`, `west` (any letter case).
-    pub fn from_name(name: &str) -> Option<Dir> {
-        Dir::ALL
-            .into_iter()
-            .find(|d| d.name().eq_ignore_ascii_case(name))
-    }
-
-    /// 0 north, 1 east, 2 south, 3 west.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    pub fn from_index(i: usize) -> Dir {
-        match i % 4 {
-            0 => Dir::North,
-            1 => Dir::East,
-            2 => Dir::South,
-            _ => Dir::West,
-        }
-    }
-
-    pub fn left(self) -> Dir {
-        Dir::from_index(self.index() + 3)
-    }
-
-    pub fn right(self) -> Dir {
-        Dir::from_index(self.index() + 1)
-    }
-
-    /// `(drow, dcol)`: north is `(-1, 0)`.
-    pub fn delta(self) -> (isize, isize) {
-        match self {
-            Dir::North => (-1, 0),
-            Dir::East => (0, 1),
-            Dir::South => (1, 0),
-            Dir::West => (0, -1),
-        }
-    }
-}
-
-impl fmt::Display for Dir {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
 
 /// One Karel state: the grid (walls and marker counts), the hero, and the optional `task` and
 /// `max_steps` of a world file.

@@ -1184,5 +1184,5 @@ pub fn to_leaps(m: &Module) -> Result<String, Vec<LeapsError>> {
 }
 
 #[cfg(test)]
-#[path = "convert_tests.rs"]
+#[path = "leaps_tests.rs"]
 mod tests;

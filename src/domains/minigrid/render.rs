@@ -2,7 +2,7 @@
 //! with SMIL) for a browser.
 
 use super::world::{Cell, Colour, Kind, World};
-use crate::karel::Dir;
+use crate::domains::geom::Dir;
 use std::fmt::Write as _;
 
 fn agent_glyph(d: Dir) -> &'static str {
@@ -348,7 +348,7 @@ pub fn svg(frames: &[World], animate: bool) -> String {
 mod tests {
     use super::*;
     use crate::domain::Domain;
-    use crate::minigrid::{MiniGrid, Task, MINIGRID};
+    use crate::domains::minigrid::{MiniGrid, Task, MINIGRID};
     use crate::span::FileId;
 
     fn world(text: &str) -> World {

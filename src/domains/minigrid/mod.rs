@@ -21,20 +21,23 @@
 //!   door that is not locked; `leftIsClear()`/`rightIsClear()`: empty, the goal or any door (locked
 //!   ones too). These are the artifact's truth conditions, quirks included.
 
+mod env;
 pub mod render;
+pub mod task;
 pub mod tasks;
 pub mod world;
 
-pub use tasks::{Reward, Task};
+pub use task::Task;
+pub use tasks::Reward;
 pub use world::{resolve_task, Cell, Colour, Kind, World, WorldError, WorldErrorKind, WorldSpans};
 
 use crate::domain::{Domain, DomainInfo, Id, Termination};
-use crate::karel::Dir;
+use crate::domains::geom::Dir;
 
 /// The MiniGrid domain's declarations; host ids are positions in these lists.
 pub static MINIGRID: DomainInfo = DomainInfo {
     name: "minigrid",
-    module: include_str!("../../stdlib/minigrid.regus"),
+    module: include_str!("../../../stdlib/minigrid.regus"),
     predicates: &[
         "frontIsClear",
         "leftIsClear",
