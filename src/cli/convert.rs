@@ -6,8 +6,8 @@
 //! wrapped in `DEF run m( … m)` and REPEAT is expanded, see `crate::domains::karel::leaps`).
 
 use super::{print_plain, Ctx};
-use crate::domains::karel::leaps as convert;
 use crate::diag::{Diagnostic, IntoDiagnostic};
+use crate::domains::karel::leaps as convert;
 use crate::span::SourceMap;
 use clap::ValueEnum;
 use std::io::{Read, Write};

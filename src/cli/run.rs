@@ -526,7 +526,7 @@ where
             )
             .collect()
     });
-    let stats = Stats::of(&outcomes, 1.0);
+    let stats = Stats::of(&outcomes, D::new(task).goal_reward());
     match a.format {
         Format::Json => {
             let results: Vec<serde_json::Value> = starts

@@ -182,7 +182,8 @@ impl From<StrategyArg> for synth::Strategy {
 
 pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
     let env = a.env.clone();
-    crate::with_env!(env.as_str(), D => synth_in::<D>(ctx, a)).unwrap_or_else(|| unknown_env(ctx, &env))
+    crate::with_env!(env.as_str(), D => synth_in::<D>(ctx, a))
+        .unwrap_or_else(|| unknown_env(ctx, &env))
 }
 
 fn synth_in<D: Env + Sync>(ctx: &Ctx, a: SynthArgs) -> u8

@@ -24,7 +24,8 @@ pub struct WorldArgs {
 
 pub fn world(ctx: &Ctx, a: WorldArgs) -> u8 {
     let env = a.env.clone();
-    crate::with_env!(env.as_str(), D => world_in::<D>(ctx, a)).unwrap_or_else(|| unknown_env(ctx, &env))
+    crate::with_env!(env.as_str(), D => world_in::<D>(ctx, a))
+        .unwrap_or_else(|| unknown_env(ctx, &env))
 }
 
 fn world_in<D: Env>(ctx: &Ctx, a: WorldArgs) -> u8

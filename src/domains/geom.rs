@@ -69,4 +69,3 @@ impl fmt::Display for Dir {
         f.write_str(self.name())
     }
 }
-

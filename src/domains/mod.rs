@@ -9,11 +9,12 @@
 use crate::domain::DomainInfo;
 
 pub mod geom;
+pub mod highway;
 pub mod karel;
 pub mod minigrid;
 
 /// Every domain this build knows, in the order `--help` and diagnostics list them.
-pub static ALL: [&DomainInfo; 2] = [&karel::KAREL, &minigrid::MINIGRID];
+pub static ALL: [&DomainInfo; 3] = [&karel::KAREL, &minigrid::MINIGRID, &highway::HIGHWAY];
 
 /// Runs `$body` with the type alias `$D` bound to the domain named `$name` (a `&str`), as
 /// `Some(body)`; `None` for a name no domain has. The one dispatch from a name to a domain's type.
@@ -27,6 +28,10 @@ macro_rules! with_env {
             }
             "minigrid" => {
                 type $D = $crate::domains::minigrid::MiniGrid;
+                Some($body)
+            }
+            "highway" => {
+                type $D = $crate::domains::highway::Highway;
                 Some($body)
             }
             _ => None,

@@ -6,8 +6,8 @@
 //! nanoseconds.
 
 mod env;
-pub mod render;
 pub mod leaps;
+pub mod render;
 pub mod synth;
 pub mod task;
 pub mod tasks;

@@ -11,7 +11,6 @@ use super::Board;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-
 /// cleanHouse's fixed map.
 const CLEAN_HOUSE_MAP: [&str; 14] = [
     "######################",

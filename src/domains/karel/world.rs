@@ -24,8 +24,8 @@
 //! - `E0418` no task: neither the file (`task ...`) nor the command line names a task
 
 use super::task::Task;
-pub use crate::domains::geom::Dir;
 use crate::diag::{did_you_mean, Diagnostic, IntoDiagnostic};
+pub use crate::domains::geom::Dir;
 use crate::span::{FileId, Span};
 use crate::worldtext::{self, Word};
 

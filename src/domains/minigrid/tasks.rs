@@ -13,7 +13,6 @@ use crate::domains::geom::Dir;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-
 /// What a task pays 1 for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Reward {
