@@ -45,6 +45,11 @@ where
     /// The recorded run (or its last state) as SVG.
     fn svg(&self, animate: bool) -> String;
 
+    /// The initial state of search seed `seed` of `task` (the highway search mixes densities).
+    fn synth_start(task: Self::Task, seed: u64) -> Self {
+        Self::at_seed(task, seed)
+    }
+
     /// The synthesizer's settings for a task (the artifact's, where it has them).
     fn synth_config(_task: Self::Task) -> crate::synth::Config {
         crate::synth::Config::default()

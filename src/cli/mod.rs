@@ -71,6 +71,8 @@ pub enum Format {
 }
 
 #[derive(Subcommand, Debug)]
+// The commands' arguments are parsed once; boxing the large ones buys nothing.
+#[allow(clippy::large_enum_variant)]
 pub enum Command {
     /// Report every problem in the given programs (exit 1 on any error).
     Check(check::CheckArgs),

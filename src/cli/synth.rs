@@ -34,6 +34,10 @@ pub struct SynthArgs {
     /// Sketch rollouts at most (per round).
     #[arg(long, default_value_t = 1000)]
     pub rollouts: usize,
+    /// Stop the tree search after this many skills applied in all (highway's default: the
+    /// artifact's 200000).
+    #[arg(long, value_name = "N")]
+    pub max_env_steps: Option<u64>,
     /// Completer pops per sketch (default 500; seeder and doorKey: 600, or with two loops 3500 for
     /// seeder and 150000 for doorKey); sets `--multi-loop-pops` too.
     #[arg(long)]
@@ -321,8 +325,10 @@ where
         imports: Vec::new(),
         search_log,
         widen: a.widen,
+        max_env_steps: a.max_env_steps.or(defaults.max_env_steps),
+        loop_true: defaults.loop_true,
     };
-    let make = |seed: u64| D::at_seed(task, seed);
+    let make = |seed: u64| D::synth_start(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
         synth::validate(Session::with_env(info.name), source, seeds, &|| {
             D::new(task)
@@ -355,7 +361,7 @@ where
     if show {
         errln!();
     }
-    let text = program_text(&a, D::task_name(task), &result);
+    let text = program_text(&a, D::task_name(task), &result, cfg.params.maximize);
     let title = format!(
         "regusc synth --env {} --task {} --seed {}",
         info.name,
@@ -463,7 +469,7 @@ fn interrupt_flag() -> Arc<AtomicBool> {
 }
 
 /// The program with a header that says how it was found and how well it does.
-fn program_text(a: &SynthArgs, task: &str, r: &Synthesis) -> String {
+fn program_text(a: &SynthArgs, task: &str, r: &Synthesis, maximize: bool) -> String {
     let seeds = r
         .search_seeds
         .iter()
@@ -482,6 +488,19 @@ fn program_text(a: &SynthArgs, task: &str, r: &Synthesis) -> String {
         " within the budget"
     };
     match (&r.source, &r.validation) {
+        (Some(_), Some(v)) if maximize => {
+            header.push(format!(
+                "// The best mean reward found on the search seeds {seeds}: {:.3}{stopped}.",
+                r.search_reward
+            ));
+            header.push(format!(
+                "// Held-out seeds {}..{}: mean reward {:.3}, success (no failure) {:.1}%.",
+                v.seeds.start,
+                v.seeds.end,
+                v.mean_reward,
+                v.success_rate * 100.0
+            ));
+        }
         (Some(_), Some(v)) => {
             let checks = match r.check_seeds.as_slice() {
                 [] => String::new(),

@@ -76,6 +76,13 @@ pub struct Params {
     /// makes which predicate true). A loop that marks its own exit stops where it happens to
     /// be, on a cell it passed before, not where the task needs it. Off: the artifact's way.
     pub keep_loop_exits: bool,
+    /// Maximize the mean reward instead of reaching a goal (highway: no task is ever "solved";
+    /// the artifact keeps the best program its budget finds). A run that ends — by fuel, at the
+    /// program's end, or in a failure such as a crash, with its reward — is finished on that seed,
+    /// not dropped; a candidate finished on every search seed is a complete program, kept if its
+    /// mean is the best so far (`Completion::best_program`), and never expanded. Nothing is a
+    /// solution: the search runs until its budget is spent.
+    pub maximize: bool,
 }
 
 /// The control structures a hole may become, besides skill calls.
@@ -106,6 +113,7 @@ impl Default for Params {
             subgoal_top_level: false,
             branch_before_ifs: false,
             keep_loop_exits: false,
+            maximize: false,
         }
     }
 }
@@ -261,6 +269,11 @@ enum Verdict<D> {
         runs: Option<Runs<D>>,
     },
     Success {
+        prog: Vec<Stmt>,
+        mean: f64,
+    },
+    /// Maximizing: finished on every search seed, with this mean reward.
+    Complete {
         prog: Vec<Stmt>,
         mean: f64,
     },
@@ -435,7 +448,11 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     fn done(self, solution: Option<Vec<Stmt>>) -> Completion {
         Completion {
             solution,
-            best: self.best.max(0.0),
+            best: if self.params.maximize {
+                self.best
+            } else {
+                self.best.max(0.0)
+            },
             best_program: self.best_program,
         }
     }
@@ -468,6 +485,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             };
             match verdict {
                 Verdict::Fail => {}
+                Verdict::Complete { prog, mean } => self.note_best(&prog, mean),
                 Verdict::Success { prog, mean } => {
                     if let Some(i) = self.failing_check(&prog) {
                         // The goal is not reached there: that state joins the search seeds, and
@@ -520,7 +538,11 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                         }
                     }
                     if prog::actions(&prog) <= self.params.max_actions {
-                        self.note_best(&prog, mean);
+                        if self.params.maximize {
+                            self.note_completed(&prog);
+                        } else {
+                            self.note_best(&prog, mean);
+                        }
                         let size = prog::actions(&prog) as f64;
                         let priority = if self.params.reward_guided {
                             -mean + self.params.lambda * size
@@ -567,6 +589,22 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             }
         }
         None
+    }
+
+    /// Maximizing: the candidate with its holes dropped is a program too; run it on every
+    /// search seed without condition checks and keep it if its mean is the best so far.
+    fn note_completed(&mut self, prog: &[Stmt]) {
+        let mut done = prog.to_vec();
+        prog::strip_holes(&mut done);
+        let mut total = 0.0;
+        for i in 0..self.starts.len() {
+            let mut d = self.starts[i].clone();
+            let run = exec::run(&mut done, &mut d, self.env.table, Mode::Forced);
+            self.counters.env_steps += run.skills;
+            total += run.reward;
+        }
+        let mean = total / self.starts.len().max(1) as f64;
+        self.note_best(&done, mean);
     }
 
     fn note_best(&mut self, prog: &[Stmt], mean: f64) {
@@ -639,7 +677,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             if self.misplaced(&run) {
                 return Verdict::Fail;
             }
+            let maximize = self.params.maximize;
             let reached = match &run.stop {
+                Stop::Done(_) if maximize => true,
                 Stop::Done(Termination::Failure) => return Verdict::Fail,
                 Stop::Done(_) if run.reward < goal => return Verdict::Fail,
                 Stop::Done(_) => true,
@@ -665,11 +705,18 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     return Verdict::Fail;
                 }
                 match r.stop {
+                    Stop::Done(_) if maximize => {}
                     Stop::Done(Termination::Failure) => return Verdict::Fail,
                     Stop::Done(_) if r.reward < goal => return Verdict::Fail,
                     _ => {}
                 }
-                if r.reward < goal && below.is_none() {
+                // Maximizing, a seed is "below" while its run has not finished.
+                let unfinished = if maximize {
+                    !matches!(r.stop, Stop::Done(_))
+                } else {
+                    r.reward < goal
+                };
+                if unfinished && below.is_none() {
                     below = Some(i);
                 }
                 total += r.reward;
@@ -697,6 +744,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                 };
             }
             match below {
+                None if maximize => return Verdict::Complete { prog, mean },
                 None => return Verdict::Success { prog, mean },
                 // The goal on this seed: go on searching on one that is still below it, from the
                 // start (the program has changed since the parent's runs).

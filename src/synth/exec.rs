@@ -60,6 +60,9 @@ impl Table<'_> {
     }
 
     fn lit<D: Domain + ?Sized>(&self, d: &D, l: Lit) -> bool {
+        if l.inst == Lit::TRUE.inst {
+            return !l.negated;
+        }
         let Some((pred, args)) = self.instances.get(l.inst as usize) else {
             return false;
         };

@@ -108,6 +108,12 @@ pub struct Config {
     /// curriculum applies to each program, so that the annotations hold on all of them.
     /// Otherwise they are what the search inferred.
     pub widen: bool,
+    /// Stop the tree search once this many skills were applied in all (the artifact's highway
+    /// search stops after 2·10⁵ environment steps); checked between rollouts.
+    pub max_env_steps: Option<u64>,
+    /// Sketches may also loop on `true` (`while (true) { ?? }`, the artifact's `WHILE(all_true)`),
+    /// which runs until the fuel is spent: highway's way.
+    pub loop_true: bool,
 }
 
 impl Config {
@@ -152,6 +158,8 @@ impl Default for Config {
             imports: Vec::new(),
             search_log: None,
             widen: false,
+            max_env_steps: None,
+            loop_true: false,
         }
     }
 }
@@ -537,7 +545,14 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
                 (a.0)(&render(names, &p, info, &cfg.imports, false))
             }
         });
-        let goal = starts.first().map_or(1.0, Domain::goal_reward);
+        // Maximizing, nothing is a solution: the best complete program is the result, and
+        // the domain's goal only says which held-out runs succeed.
+        let success_goal = starts.first().map_or(1.0, Domain::goal_reward);
+        let goal = if cfg.params.maximize {
+            f64::INFINITY
+        } else {
+            success_goal
+        };
         let mut goals: Vec<f64> = cfg
             .sub_goals
             .iter()
@@ -595,6 +610,10 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             started,
             &mut report,
         );
+        let found = match found {
+            None if cfg.params.maximize => best_program.clone().map(|p| (p, None)),
+            f => f,
+        };
         let found = found.map(|(program, sketch)| {
             solved_by = sketch;
             program
@@ -619,7 +638,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             validate(&source, cfg.holdout_range()),
             cfg,
             &search_seeds,
-            goal,
+            success_goal,
         );
         // Keep the program that generalizes best (the earliest on ties): a later round may solve
         // its seeds with a program that does worse on the held-out ones.
@@ -642,11 +661,11 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             result.source = Some(source.clone());
             result.best_source = Some(source);
             result.search_seeds = search_seeds.clone();
-            result.search_reward = 1.0;
+            result.search_reward = if cfg.params.maximize { best } else { 1.0 };
             result.validation = Some(validation.clone());
         }
         match validation.first_failure {
-            Some(seed) if round + 1 < cfg.rounds && !stop.now() => {
+            Some(seed) if round + 1 < cfg.rounds && !stop.now() && !cfg.params.maximize => {
                 // Search again with the failing state among the search seeds.
                 search_seeds.push(seed);
             }
@@ -744,7 +763,11 @@ fn search<D: Domain + Clone + Send + Sync>(
     // enum-s+prog: the sketches in order of size, breadth first, instead of the tree search.
     let mut by_size: std::collections::VecDeque<Vec<Sk>> =
         std::collections::VecDeque::from([vec![Sk::S]]);
-    let mut tree = Tree::new(vocab.literals(), cfg.max_loops);
+    let mut literals = vocab.literals();
+    if cfg.loop_true {
+        literals.insert(0, Lit::TRUE);
+    }
+    let mut tree = Tree::new(literals, cfg.max_loops);
     tree.unit = cfg.unit_holes;
     tree.sequence_first = cfg.sequence_first;
     tree.condition_prior = cfg.condition_prior;
@@ -761,7 +784,11 @@ fn search<D: Domain + Clone + Send + Sync>(
         }
     };
     let mut rollouts = 0;
-    let mut best = 0.0f64;
+    let mut best = if cfg.params.maximize {
+        f64::NEG_INFINITY
+    } else {
+        0.0f64
+    };
     let mut best_program = None;
     // The sketch of the last round first; where it fails, the tree search never completes it
     // again this round (it is in the cache).
@@ -780,7 +807,7 @@ fn search<D: Domain + Clone + Send + Sync>(
     let mut guard = 0;
     while rollouts < cfg.rollouts && guard < cfg.rollouts * 20 + 100 {
         guard += 1;
-        if stop.now() {
+        if stop.now() || cfg.max_env_steps.is_some_and(|m| counters.env_steps >= m) {
             break;
         }
         let (n, sketch) = if cfg.strategy == Strategy::EnumSProg {
@@ -981,6 +1008,7 @@ impl Inliner<'_> {
                     })
                     .ok_or(span)
             }
+            Cond::Const(true) if !negated => Ok(Lit::TRUE),
             _ => Err(span),
         }
     }

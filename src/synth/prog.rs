@@ -78,7 +78,17 @@ pub struct Lit {
 }
 
 impl Lit {
+    /// `true` as a loop condition (`while (true)`: the artifact's `WHILE(all_true)`), which no
+    /// instance is; `negated` is always false.
+    pub const TRUE: Lit = Lit {
+        inst: u16::MAX,
+        negated: false,
+    };
+
     pub fn holds(self, state: u64) -> bool {
+        if self.inst == Lit::TRUE.inst {
+            return !self.negated;
+        }
         ((state >> self.inst) & 1 == 1) != self.negated
     }
 }
@@ -294,6 +304,9 @@ pub struct Names<'a> {
 
 impl Names<'_> {
     fn lit(&self, l: Lit) -> String {
+        if l.inst == Lit::TRUE.inst {
+            return if l.negated { "false" } else { "true" }.to_string();
+        }
         let name = self
             .instances
             .get(l.inst as usize)

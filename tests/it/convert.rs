@@ -3,9 +3,9 @@
 //! converted programs on Karel.
 
 use regusc::ast::Module;
-use regusc::karel::leaps::{leaps_to_regus, parse_leaps, to_leaps, LeapsError};
 use regusc::diag::IntoDiagnostic;
 use regusc::domain::Domain;
+use regusc::karel::leaps::{leaps_to_regus, parse_leaps, to_leaps, LeapsError};
 use regusc::karel::{Karel, Task};
 use regusc::session::Session;
 use regusc::span::FileId;

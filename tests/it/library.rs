@@ -54,7 +54,9 @@ fn evaluate<D: Domain + Send>(
         .sum::<f64>()
         / n)
         .sqrt();
-    let success = outcomes.iter().filter(|o| o.reward >= 1.0 - 1e-9).count() as f64 / n;
+    // The domain's success: the goal reward (1 in Karel and MiniGrid; highway: no crash, 0).
+    let goal = make().goal_reward();
+    let success = outcomes.iter().filter(|o| o.reward >= goal - 1e-9).count() as f64 / n;
     let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
     for o in &outcomes {
         *counts.entry(o.terminated_by.as_str()).or_default() += 1;
@@ -168,5 +170,50 @@ fn the_artifact_minigrid_programs_on_seeds_1_to_999() {
         },
     );
     assert_eq!(mains, Task::ALL.len(), "one main program per task");
+    insta::assert_snapshot!(table);
+}
+
+/// The highway programs (the synthesized one, the artifact's, the fidelity table's), each on seeds
+/// 0..300 of both tasks (a debug build runs about 70 episodes a second); success is an episode without a crash. Each header states both figures.
+#[test]
+fn every_highway_program_on_300_seeds_of_both_tasks() {
+    use regusc::domains::highway::{Highway, Task};
+    let dir = crate::support::root().join("programs/highway");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("programs/highway")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "regus"))
+        .collect();
+    files.sort();
+    assert!(files.iter().any(|f| file_name(f) == "highway.regus"));
+    let mut table = String::from(
+        "program                          task           mean     std      success  terminated by\n",
+    );
+    for f in &files {
+        let src = std::fs::read_to_string(f).expect("utf-8");
+        for task in Task::ALL {
+            let row = evaluate(f, "highway", 0..300, || Highway::new(task));
+            let claim = format!(
+                "// measured on seeds 0..300 of {}: success {:.1}%, mean reward {:.3}",
+                task.name(),
+                row.success * 100.0,
+                row.mean
+            );
+            assert!(
+                src.lines().any(|l| l == claim),
+                "{}: the header must state `{claim}`",
+                row.name
+            );
+            table.push_str(&format!(
+                "{:<32} {:<14} {:>7.4}  {:>7.4}  {:>6.1}%  {}\n",
+                row.name,
+                task.name(),
+                row.mean,
+                row.std,
+                row.success * 100.0,
+                row.terminations
+            ));
+        }
+    }
     insta::assert_snapshot!(table);
 }

@@ -44,6 +44,12 @@ impl Env for highway::Highway {
         let requested = flag.or(if w.task.is_none() { stem } else { None });
         highway::resolve_task(w, spans, requested).map_err(IntoDiagnostic::into_diagnostic)
     }
+    fn synth_start(task: highway::Task, seed: u64) -> Self {
+        highway::synth::start(task, seed)
+    }
+    fn synth_config(task: highway::Task) -> crate::synth::Config {
+        highway::synth::config(task)
+    }
     fn set_recording(&mut self, on: bool) {
         highway::Highway::set_recording(self, on);
     }

@@ -18,6 +18,7 @@
 mod env;
 pub mod render;
 pub mod sim;
+pub mod synth;
 pub mod task;
 pub mod tasks;
 pub mod world;
