@@ -102,12 +102,12 @@ impl Highway {
     pub fn new(task: Task) -> Highway {
         let mut h = Highway {
             task,
-            scene: Scene {
-                road: Road {
+            scene: Scene::new(
+                Road {
                     lanes: tasks::LANES,
                 },
-                vehicles: Vec::new(),
-            },
+                Vec::new(),
+            ),
             fuel: tasks::FUEL,
             skills: 0,
             reward: 0.0,
@@ -215,7 +215,7 @@ fn scene_of(w: &World) -> Scene {
             o.delta.unwrap_or(sim::DELTA),
         ));
     }
-    Scene { road, vehicles }
+    Scene::new(road, vehicles)
 }
 
 impl Domain for Highway {

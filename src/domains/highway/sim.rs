@@ -90,6 +90,8 @@ pub struct Vehicle {
     pub steering: f64,
     pub acceleration: f64,
     pub crashed: bool,
+    /// (cos, sin) of the heading, kept with it.
+    dir: V2,
     /// A displacement to apply at the next step (a predicted collision), which also crashes it.
     pub impact: Option<V2>,
     pub driver: Driver,
@@ -108,6 +110,7 @@ impl Vehicle {
             steering: 0.0,
             acceleration: 0.0,
             crashed: false,
+            dir: V2::new(heading.cos(), heading.sin()),
             impact: None,
             driver,
         };
@@ -137,7 +140,7 @@ impl Vehicle {
     }
 
     pub fn direction(&self) -> V2 {
-        V2::new(self.heading.cos(), self.heading.sin())
+        self.dir
     }
 
     pub fn velocity(&self) -> V2 {
@@ -154,7 +157,7 @@ impl Vehicle {
 
     /// The corners of the vehicle's rectangle, in highway-env's order.
     pub fn polygon(&self) -> [V2; 4] {
-        let (s, c) = self.heading.sin_cos();
+        let (c, s) = (self.dir.x, self.dir.y);
         let corner = |lx: f64, ly: f64| self.position + V2::new(c * lx - s * ly, s * lx + c * ly);
         let (l, w) = (LENGTH / 2.0, WIDTH / 2.0);
         [corner(-l, -w), corner(-l, w), corner(l, w), corner(l, -w)]
@@ -183,6 +186,7 @@ impl Vehicle {
             self.crashed = true;
         }
         self.heading += self.speed * beta.sin() / (LENGTH / 2.0) * dt;
+        self.dir = V2::new(self.heading.cos(), self.heading.sin());
         self.speed += self.acceleration * dt;
         self.lane = road.closest_lane(self.position);
     }
@@ -258,9 +262,46 @@ impl Road {
 pub struct Scene {
     pub road: Road,
     pub vehicles: Vec<Vehicle>,
+    /// Per lane, the vehicles `on_lane` (margin 1 m) as `(x, index)`, sorted: rebuilt at the
+    /// start of every frame, when positions are fixed until the vehicles step.
+    on_lane: Vec<Vec<(f64, usize)>>,
 }
 
 impl Scene {
+    pub fn new(road: Road, vehicles: Vec<Vehicle>) -> Scene {
+        let mut s = Scene {
+            road,
+            vehicles,
+            on_lane: vec![Vec::new(); road.lanes],
+        };
+        s.index_lanes();
+        s
+    }
+
+    /// Rebuild [`Scene::on_lane`] (no allocation once the lists have grown).
+    fn index_lanes(&mut self) {
+        self.on_lane.resize_with(self.road.lanes, Vec::new);
+        for l in &mut self.on_lane {
+            l.clear();
+        }
+        for (j, v) in self.vehicles.iter().enumerate() {
+            let p = v.position;
+            // A vehicle is within 3 m of at most two centre lines, 4 m apart.
+            let lo = ((p.y - 3.0) / LANE_WIDTH).ceil().max(0.0) as usize;
+            let hi = ((p.y + 3.0) / LANE_WIDTH).floor();
+            if hi < 0.0 {
+                continue;
+            }
+            for lane in lo..=(hi as usize).min(self.road.lanes.saturating_sub(1)) {
+                if self.road.on_lane(lane, p) {
+                    self.on_lane[lane].push((p.x, j));
+                }
+            }
+        }
+        for l in &mut self.on_lane {
+            l.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        }
+    }
     pub fn ego(&self) -> &Vehicle {
         &self.vehicles[0]
     }
@@ -269,22 +310,29 @@ impl Scene {
     /// position, among those on `lane`.
     fn neighbours(&self, i: usize, lane: usize) -> (Option<usize>, Option<usize>) {
         let s = self.vehicles[i].position.x;
-        let (mut front, mut rear) = (None, None);
-        let (mut s_front, mut s_rear) = (f64::NAN, f64::NAN);
-        for (j, v) in self.vehicles.iter().enumerate() {
-            if j == i || !self.road.on_lane(lane, v.position) {
+        let Some(list) = self.on_lane.get(lane) else {
+            return (None, None);
+        };
+        let k = list.partition_point(|&(x, _)| x < s);
+        // Ahead: the nearest position at or past s, the last vehicle there in list order (the
+        // scan in highway-env keeps the last of equals).
+        let mut front = None;
+        let mut x0 = f64::NAN;
+        for &(x, j) in &list[k..] {
+            if j == i {
                 continue;
             }
-            let sv = v.position.x;
-            if s <= sv && (front.is_none() || sv <= s_front) {
-                s_front = sv;
-                front = Some(j);
+            if front.is_some() && x != x0 {
+                break;
             }
-            if sv < s && (rear.is_none() || sv > s_rear) {
-                s_rear = sv;
-                rear = Some(j);
-            }
+            x0 = x;
+            front = Some(j);
         }
+        // Behind: the nearest position before s, the first vehicle there (it keeps the first).
+        let rear = list[..k].last().map(|&(x1, _)| {
+            let first = list[..k].partition_point(|&(x, _)| x < x1);
+            list[first].1
+        });
         (front, rear)
     }
 
@@ -292,19 +340,26 @@ impl Scene {
     /// `front`.
     fn idm_acceleration(&self, me: usize, ego: Option<usize>, front: Option<usize>) -> f64 {
         let Some(e) = ego else { return 0.0 };
+        self.free_road(me, e) - self.interaction(e, front)
+    }
+
+    /// The IDM's free-road term for `e` with `me`'s exponent.
+    fn free_road(&self, me: usize, e: usize) -> f64 {
         let delta = match self.vehicles[me].driver {
             Driver::Idm { delta, .. } => delta,
             Driver::Ego { .. } => DELTA,
         };
         let ev = &self.vehicles[e];
         let target = ev.target_speed.clamp(0.0, SPEED_LIMIT);
-        let mut a =
-            COMFORT_ACC_MAX * (1.0 - (ev.speed.max(0.0) / not_zero(target).abs()).powf(delta));
-        if let Some(f) = front {
-            let d = self.vehicles[f].position.x - ev.position.x;
-            a -= COMFORT_ACC_MAX * (desired_gap(ev, &self.vehicles[f]) / not_zero(d)).powi(2);
-        }
-        a
+        COMFORT_ACC_MAX * (1.0 - (ev.speed.max(0.0) / not_zero(target).abs()).powf(delta))
+    }
+
+    /// The IDM's interaction term of `e` behind `front` (0 without one).
+    fn interaction(&self, e: usize, front: Option<usize>) -> f64 {
+        let Some(f) = front else { return 0.0 };
+        let (ev, fv) = (&self.vehicles[e], &self.vehicles[f]);
+        let d = fv.position.x - ev.position.x;
+        COMFORT_ACC_MAX * (desired_gap(ev, fv) / not_zero(d)).powi(2)
     }
 
     /// `IDMVehicle.change_lane_policy` for vehicle `i` (MOBIL, at most once per second).
@@ -352,8 +407,9 @@ impl Scene {
             return false;
         }
         let (old_preceding, _) = self.neighbours(i, self.vehicles[i].lane);
-        let self_pred_a = self.idm_acceleration(i, Some(i), new_preceding);
-        let self_a = self.idm_acceleration(i, Some(i), old_preceding);
+        let free = self.free_road(i, i);
+        let self_pred_a = free - self.interaction(i, new_preceding);
+        let self_a = free - self.interaction(i, old_preceding);
         // POLITENESS is 0: the followers' terms drop out.
         self_pred_a - self_a >= LANE_CHANGE_MIN_ACC_GAIN
     }
@@ -427,10 +483,11 @@ impl Scene {
         let steering = self.steering_control(i);
         let v = self.vehicles[i];
         let (front, _) = self.neighbours(i, v.lane);
-        let mut a = self.idm_acceleration(i, Some(i), front);
+        let free = self.free_road(i, i);
+        let mut a = free - self.interaction(i, front);
         if v.lane != v.target_lane {
             let (front, _) = self.neighbours(i, v.target_lane);
-            a = a.min(self.idm_acceleration(i, Some(i), front));
+            a = a.min(free - self.interaction(i, front));
         }
         let v = &mut self.vehicles[i];
         v.steering = steering.clamp(-MAX_STEERING_ANGLE, MAX_STEERING_ANGLE);
@@ -439,6 +496,7 @@ impl Scene {
 
     /// One frame: every vehicle acts, then steps, then the ego's collisions.
     pub fn frame(&mut self) {
+        self.index_lanes();
         for i in 0..self.vehicles.len() {
             if self.vehicles[i].is_ego() {
                 self.controlled_act(i);

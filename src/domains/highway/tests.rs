@@ -9,7 +9,7 @@ fn scene(ego: (usize, f64, f64), others: &[(usize, f64, f64)]) -> Scene {
     for &(l, x, v) in others {
         vehicles.push(Vehicle::idm(&road, at(l, x), v, sim::DELTA));
     }
-    Scene { road, vehicles }
+    Scene::new(road, vehicles)
 }
 
 #[test]
