@@ -65,17 +65,15 @@ fn an_idm_car_brakes_behind_a_slow_one_and_overtakes_when_it_can() {
     assert!(!follower.crashed);
     assert_ne!(follower.lane, start_lane, "MOBIL should have changed lane");
     // One lane only: it must brake instead and keep a gap.
-    let mut s = Scene {
-        road: Road { lanes: 1 },
-        vehicles: Vec::new(),
-    };
-    let road = s.road;
-    s.vehicles
-        .push(Vehicle::ego(&road, V2::new(0.0, 0.0), 20.0));
-    s.vehicles
-        .push(Vehicle::idm(&road, V2::new(100.0, 0.0), 24.0, sim::DELTA));
-    s.vehicles
-        .push(Vehicle::idm(&road, V2::new(130.0, 0.0), 15.0, sim::DELTA));
+    let road = Road { lanes: 1 };
+    let mut s = Scene::new(
+        road,
+        vec![
+            Vehicle::ego(&road, V2::new(0.0, 0.0), 20.0),
+            Vehicle::idm(&road, V2::new(100.0, 0.0), 24.0, sim::DELTA),
+            Vehicle::idm(&road, V2::new(130.0, 0.0), 15.0, sim::DELTA),
+        ],
+    );
     for _ in 0..10 {
         s.step(Meta::Slower);
     }
