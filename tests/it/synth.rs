@@ -521,3 +521,133 @@ fn a_starting_program_has_its_procedure_calls_inlined() {
     let other = vocab.instance_named("frontIsClear()").expect("an instance");
     assert!(synth::sketch_from_ir_ending(&early, &vocab, &[other]).is_err());
 }
+
+/// Highway's search maximizes the mean reward: the program it writes scores on the search seeds
+/// exactly the best mean it reports (re-run through `regusc run`, with the density the search gave
+/// each seed), and its held-out figure is `eval`'s.
+#[test]
+fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
+    use crate::support::{regusc, scratch, write};
+    let dir = scratch("synth", "highway-max");
+    let out = regusc(&[
+        "synth",
+        "--env",
+        "highway",
+        "--task",
+        "highway",
+        "--max-env-steps",
+        "20000",
+        "--holdout",
+        "100",
+        "--format",
+        "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let program = v["program"].as_str().expect("program");
+    assert!(program.contains("import highway;"));
+    let file = write(&dir, "found.regus", program);
+    let seeds: Vec<u64> = v["search_seeds"]
+        .as_array()
+        .expect("seeds")
+        .iter()
+        .map(|s| s.as_u64().expect("seed"))
+        .collect();
+    assert_eq!(seeds, vec![0, 1000, 2000, 3000, 4000, 5000]);
+    let mut total = 0.0;
+    for s in &seeds {
+        // The search draws even thousands at density 0.2 and odd ones at 1.0.
+        let task = if (s / 1000) % 2 == 0 {
+            "highwaySparse"
+        } else {
+            "highway"
+        };
+        let run = regusc(&[
+            "run",
+            &file,
+            "--env",
+            "highway",
+            "--task",
+            task,
+            "--seed",
+            &s.to_string(),
+            "--format",
+            "json",
+        ]);
+        let r: serde_json::Value = serde_json::from_slice(&run.stdout).expect("json");
+        total += r["reward"].as_f64().expect("reward");
+    }
+    let best = v["search_reward"].as_f64().expect("search reward");
+    assert!(
+        (total / 6.0 - best).abs() < 1e-9,
+        "{} vs {best}",
+        total / 6.0
+    );
+    // Better than doing nothing: idling earns nothing and crashes.
+    assert!(best > 1.0, "best {best}");
+    let eval = regusc(&[
+        "eval",
+        &file,
+        "--env",
+        "highway",
+        "--task",
+        "highway",
+        "--seeds",
+        "100000..100100",
+        "--format",
+        "json",
+    ]);
+    let e: serde_json::Value = serde_json::from_slice(&eval.stdout).expect("json");
+    // The same runs, summed in another order.
+    for key in ["mean_reward", "success_rate"] {
+        let (a, b) = (v["holdout"][key].as_f64(), e[key].as_f64());
+        assert!(
+            (a.expect(key) - b.expect(key)).abs() < 1e-9,
+            "{key}: {a:?} vs {b:?}"
+        );
+    }
+}
+
+/// `while (true)` is a sketch the completer accepts (the artifact's `WHILE(all_true)`), and the
+/// program it completes keeps the loop.
+#[test]
+fn a_while_true_sketch_is_completed() {
+    use crate::support::{regusc, scratch, write};
+    let dir = scratch("synth", "while-true");
+    let sketch = write(
+        &dir,
+        "s.regus",
+        "import highway;\nwhile (true) {\n    ??\n}\n",
+    );
+    let out = regusc(&[
+        "synth",
+        "--env",
+        "highway",
+        "--task",
+        "highwaySparse",
+        "--sketch",
+        &sketch,
+        "--pops",
+        "40",
+        "--holdout",
+        "50",
+        "--format",
+        "json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let program = v["program"].as_str().expect("program");
+    assert!(program.contains("while (true) {"), "{program}");
+    assert!(
+        v["search_reward"].as_f64().expect("reward") > 5.0,
+        "{program}"
+    );
+}
