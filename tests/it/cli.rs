@@ -933,3 +933,75 @@ fn minigrid_synth_runs() {
     );
     assert!(program.contains("import minigrid;"), "{program}");
 }
+
+/// Highway through the binary: a seed's scene as a world file runs exactly as the seed does,
+/// `--render` draws the road, `--svg --animate` animates every vehicle, and a bad world file is a
+/// diagnostic.
+#[test]
+fn highway_worlds_pictures_and_diagnostics_through_the_binary() {
+    use crate::support::{regusc, scratch, write};
+    let dir = scratch("cli", "highway");
+    let world = regusc(&[
+        "world", "--env", "highway", "--task", "highway", "--seed", "3",
+    ]);
+    assert!(world.status.success());
+    let text = String::from_utf8(world.stdout).expect("utf-8");
+    assert!(
+        text.contains("\nego ") && text.matches("\nvehicle ").count() == 20,
+        "{text}"
+    );
+    let w = write(&dir, "s3.world", &text);
+    let prog = "programs/highway/highway.artifact.regus";
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = regusc(args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).expect("json")
+    };
+    let by_seed = json(&[
+        "run", prog, "--env", "highway", "--seed", "3", "--format", "json",
+    ]);
+    let by_world = json(&[
+        "run", prog, "--env", "highway", "--world", &w, "--format", "json",
+    ]);
+    assert_eq!(by_seed["reward"], by_world["reward"]);
+    assert_eq!(by_seed["steps"], by_world["steps"]);
+    assert_eq!(by_seed["terminated_by"], by_world["terminated_by"]);
+    let render = regusc(&["run", prog, "--env", "highway", "--seed", "3", "--render"]);
+    let shown = String::from_utf8(render.stdout).expect("utf-8");
+    assert!(
+        shown.contains('E') && shown.contains("target lane"),
+        "{shown}"
+    );
+    let svg = dir.join("road.svg");
+    let svg_arg = svg.display().to_string();
+    let out = regusc(&[
+        "run",
+        prog,
+        "--env",
+        "highway",
+        "--seed",
+        "3",
+        "--svg",
+        &svg_arg,
+        "--animate",
+    ]);
+    assert!(out.status.success());
+    let svg = std::fs::read_to_string(&svg).expect("svg");
+    assert_eq!(
+        svg.matches("<animateTransform").count(),
+        21,
+        "one per vehicle"
+    );
+    let bad = write(&dir, "bad.world", "ego 9 10 25\n");
+    let out = regusc(&["run", prog, "--env", "highway", "--world", &bad]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("error[E0413]") && err.contains("bad.world:1:1"),
+        "{err}"
+    );
+}
