@@ -289,7 +289,7 @@ def main(argv=None):
                 for r in results:
                     f.write(json.dumps({k: v for k, v in r.items() if not k.startswith("_")}) + "\n")
             with open(os.path.join(a.save, f"{name}.{t}.summary.json"), "w") as f:
-                json.dump(st, f, indent=1)
+                json.dump(st | {"jobs": a.jobs, "loadavg_end": list(os.getloadavg())}, f, indent=1)
 
     # regusc side.
     rg, rg_all, missing = {}, {}, {}
@@ -369,11 +369,18 @@ def main(argv=None):
         else:
             lines.append(f"| {name} | {t} | {rr} | missing | | | | {rc} | missing | | | | – | {st['mean_skills']:.2f} / – |")
     lines.append("")
-    lines.append("Episodes per second, measured in the same run. Reference: the wall time of its episodes alone "
-                 "(resets included, imports and env construction excluded), one Python process"
-                 + (f" (with {a.jobs} processes running side by side)" if a.jobs > 1 else "") + ". "
+    if a.reference_from:
+        st0 = next(iter(ref.values()))[1]
+        jobs, la = st0.get("jobs", 1), st0.get("loadavg_end")
+        how = (f"measured in the saved run ({jobs} process{'es' if jobs > 1 else ''} side by side"
+               + (f", load average {', '.join(f'{x:.1f}' for x in la)} at its end" if la else "") + ")")
+    else:
+        how = ("measured in this run, one Python process per program × task"
+               + (f", {a.jobs} of them side by side" if a.jobs > 1 else ""))
+    lines.append("Episodes per second. Reference: the wall time of its episodes alone "
+                 f"(resets included, imports and env construction excluded), {how}. "
                  "regusc: the wall time of the whole `regusc eval` command (process start and compilation included), "
-                 "with `--threads 1` and with the default thread count (one per core).")
+                 "measured in this run, with `--threads 1` and with the default thread count (one per core).")
     lines.append("")
     lines.append("| program | task | reference ep/s | regusc ep/s, 1 thread | ratio | regusc ep/s, all threads | ratio |")
     lines.append("|---|---|---:|---:|---:|---:|---:|")
