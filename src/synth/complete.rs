@@ -689,18 +689,45 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             // is discarded (the artifact runs them in separate processes).
             let mut total = run.reward;
             let mut below = None;
+            let other_mode = if self.params.lazy_branches {
+                Mode::Infer
+            } else {
+                Mode::Forced
+            };
+            // Maximizing (a simulator domain, whose runs are long), the other seeds run in
+            // parallel; their results are taken in seed order, so the search is the same.
+            let mut parallel: Vec<Option<(exec::Run, Option<exec::Checkpoint<D>>)>> = Vec::new();
+            if maximize {
+                use rayon::prelude::*;
+                let prog = &prog;
+                let runs: Vec<_> = (0..n)
+                    .into_par_iter()
+                    .map(|i| {
+                        let mut c = Counters::default();
+                        let r = (i != search).then(|| {
+                            let mut copy = prog.clone();
+                            self.run_seed(i, &mut copy, other_mode, parent, &mut c)
+                        });
+                        (r, c)
+                    })
+                    .collect();
+                for (r, c) in runs {
+                    cost.add(c);
+                    parallel.push(r);
+                }
+            }
             for i in 0..n {
                 if i == search {
                     seeds.push((run.clone(), cp.clone()));
                     continue;
                 }
-                let mut copy = prog.clone();
-                let mode = if self.params.lazy_branches {
-                    Mode::Infer
-                } else {
-                    Mode::Forced
+                let (r, c) = match parallel.get_mut(i).and_then(Option::take) {
+                    Some(done) => done,
+                    None => {
+                        let mut copy = prog.clone();
+                        self.run_seed(i, &mut copy, other_mode, parent, cost)
+                    }
                 };
-                let (r, c) = self.run_seed(i, &mut copy, mode, parent, cost);
                 if self.misplaced(&r) {
                     return Verdict::Fail;
                 }

@@ -550,6 +550,32 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     let program = v["program"].as_str().expect("program");
     assert!(program.contains("import highway;"));
+    // The other seeds run in parallel; one thread finds the same program after the same work.
+    let one = regusc(&[
+        "synth",
+        "--env",
+        "highway",
+        "--task",
+        "highway",
+        "--max-env-steps",
+        "20000",
+        "--holdout",
+        "100",
+        "--threads",
+        "1",
+        "--format",
+        "json",
+    ]);
+    let w: serde_json::Value = serde_json::from_slice(&one.stdout).expect("json");
+    let body = |p: &str| {
+        p.lines()
+            .filter(|l| !l.starts_with("// "))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(body(program), body(w["program"].as_str().expect("program")));
+    assert_eq!(v["environment_steps"], w["environment_steps"]);
+    assert_eq!(v["programs_evaluated"], w["programs_evaluated"]);
     let file = write(&dir, "found.regus", program);
     let seeds: Vec<u64> = v["search_seeds"]
         .as_array()
