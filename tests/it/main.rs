@@ -10,6 +10,7 @@ mod convert;
 mod curriculum;
 mod editors;
 mod fixtures;
+mod highway;
 mod library;
 mod limits;
 mod lsp;
