@@ -151,6 +151,11 @@ pub trait Domain {
     fn goal_reward(&self) -> f64 {
         1.0
     }
+    /// Whether a run that ended with `reward`, stopped by `terminated_by`, succeeded (`eval`'s
+    /// success rate): by default, when it reached the goal reward.
+    fn success(&self, reward: f64, _terminated_by: Termination) -> bool {
+        reward >= self.goal_reward() - 1e-9
+    }
     /// Stop runs (as `goal`) once the reward reaches `goal` instead of the task's goal: the
     /// synthesizer's sub-goals. Kept across resets. Domains without sub-goals may ignore it.
     fn set_goal(&mut self, _goal: f64) {}

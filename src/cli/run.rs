@@ -526,7 +526,8 @@ where
             )
             .collect()
     });
-    let stats = Stats::of(&outcomes, D::new(task).goal_reward());
+    let judge = D::new(task);
+    let stats = Stats::of(&outcomes, |o| judge.success(o.reward, o.terminated_by));
     match a.format {
         Format::Json => {
             let results: Vec<serde_json::Value> = starts
@@ -586,7 +587,7 @@ pub struct Stats {
 }
 
 impl Stats {
-    pub fn of(outcomes: &[Outcome], goal: f64) -> Stats {
+    pub fn of(outcomes: &[Outcome], success: impl Fn(&Outcome) -> bool) -> Stats {
         let n = outcomes.len().max(1) as f64;
         let mean = outcomes.iter().map(|o| o.reward).sum::<f64>() / n;
         let var = outcomes
@@ -594,7 +595,7 @@ impl Stats {
             .map(|o| (o.reward - mean).powi(2))
             .sum::<f64>()
             / n;
-        let success = outcomes.iter().filter(|o| o.reward >= goal - 1e-9).count() as f64 / n;
+        let success = outcomes.iter().filter(|o| success(o)).count() as f64 / n;
         Stats {
             mean,
             std: var.sqrt(),

@@ -494,7 +494,7 @@ fn program_text(a: &SynthArgs, task: &str, r: &Synthesis, maximize: bool) -> Str
                 r.search_reward
             ));
             header.push(format!(
-                "// Held-out seeds {}..{}: mean reward {:.3}, success (no failure) {:.1}%.",
+                "// Held-out seeds {}..{}: mean reward {:.3}, no crash (nor other failure) on {:.1}%.",
                 v.seeds.start,
                 v.seeds.end,
                 v.mean_reward,

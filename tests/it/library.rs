@@ -54,9 +54,13 @@ fn evaluate<D: Domain + Send>(
         .sum::<f64>()
         / n)
         .sqrt();
-    // The domain's success: the goal reward (1 in Karel and MiniGrid; highway: no crash, 0).
-    let goal = make().goal_reward();
-    let success = outcomes.iter().filter(|o| o.reward >= goal - 1e-9).count() as f64 / n;
+    // The domain's success (Karel and MiniGrid: the goal reward; highway: the whole fuel driven).
+    let judge = make();
+    let success = outcomes
+        .iter()
+        .filter(|o| judge.success(o.reward, o.terminated_by))
+        .count() as f64
+        / n;
     let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
     for o in &outcomes {
         *counts.entry(o.terminated_by.as_str()).or_default() += 1;
@@ -174,7 +178,8 @@ fn the_artifact_minigrid_programs_on_seeds_1_to_999() {
 }
 
 /// The highway programs (the synthesized one, the artifact's, the fidelity table's), each on seeds
-/// 0..300 of both tasks (a debug build runs about 70 episodes a second); success is an episode without a crash. Each header states both figures.
+/// 0..300 of both tasks (a debug build runs about 70 episodes a second); success is driving the
+/// whole fuel without a crash. Each header states both figures.
 #[test]
 fn every_highway_program_on_300_seeds_of_both_tasks() {
     use regusc::domains::highway::{Highway, Task};

@@ -539,6 +539,8 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
         "20000",
         "--holdout",
         "100",
+        "--threads",
+        "3",
         "--format",
         "json",
     ]);
@@ -566,6 +568,7 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
         "--format",
         "json",
     ]);
+    assert!(one.status.success());
     let w: serde_json::Value = serde_json::from_slice(&one.stdout).expect("json");
     let body = |p: &str| {
         p.lines()
@@ -629,13 +632,25 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
     ]);
     let e: serde_json::Value = serde_json::from_slice(&eval.stdout).expect("json");
     // The same runs, summed in another order.
-    for key in ["mean_reward", "success_rate"] {
-        let (a, b) = (v["holdout"][key].as_f64(), e[key].as_f64());
-        assert!(
-            (a.expect(key) - b.expect(key)).abs() < 1e-9,
-            "{key}: {a:?} vs {b:?}"
-        );
-    }
+    let (a, b) = (
+        v["holdout"]["mean_reward"].as_f64(),
+        e["mean_reward"].as_f64(),
+    );
+    assert!(
+        (a.expect("mean") - b.expect("mean")).abs() < 1e-9,
+        "{a:?} vs {b:?}"
+    );
+    // The search's held-out rate counts runs without a crash; eval's success also needs the
+    // whole fuel driven.
+    let results = e["results"].as_array().expect("results");
+    let share = |f: &dyn Fn(&serde_json::Value) -> bool| {
+        results.iter().filter(|r| f(r)).count() as f64 / results.len() as f64
+    };
+    let no_crash = share(&|r| r["terminated_by"] != "failure");
+    let driven = share(&|r| r["terminated_by"] == "fuel");
+    let rate = v["holdout"]["success_rate"].as_f64().expect("rate");
+    assert!((rate - no_crash).abs() < 1e-9, "{rate} vs {no_crash}");
+    assert!((e["success_rate"].as_f64().expect("rate") - driven).abs() < 1e-9);
 }
 
 /// `while (true)` is a sketch the completer accepts (the artifact's `WHILE(all_true)`), and the

@@ -10,7 +10,7 @@
 //! - The fuel is 30 skills (`fuel`); loop iterations cost nothing. Since only a skill changes the
 //!   state, a loop that runs 10 000 iterations without one can never end: the run stops (`limit`),
 //!   where the artifact breaks out of its `WHILE(all_true)`.
-//! - Success (`eval`'s success rate) is an episode without a crash: the goal reward is 0.
+//! - Success (`eval`'s success rate) is an episode that drives its whole fuel without a crash.
 //!
 //! The artifact starts each episode's reward sum at highway-env's own reward for one IDLE step
 //! taken before the episode (about 0.8); regusc starts it at 0 (a named deviation).
@@ -313,9 +313,15 @@ impl Domain for Highway {
         self.skills
     }
 
-    /// Success is an episode without a crash.
+    /// No reward a run can earn is a goal: nothing stops a run early but a crash.
     fn goal_reward(&self) -> f64 {
         0.0
+    }
+
+    /// Success is driving the whole fuel without a crash: a program that ends early (or stalls)
+    /// has stopped driving, which highway-env's clock would not allow.
+    fn success(&self, reward: f64, terminated_by: Termination) -> bool {
+        terminated_by == Termination::Fuel && reward >= 0.0
     }
 
     fn agent_position(&self) -> u64 {
