@@ -117,7 +117,8 @@ pub struct SynthArgs {
     /// its parent's runs paused (the same programs, more environment steps; for measurements).
     #[arg(long)]
     pub no_resume: bool,
-    /// Worker threads for held-out validation (default: one per core). The program found does
+    /// Worker threads for held-out validation, and for the search seeds of a maximizing search
+    /// (highway) (default: one per core). The program found does
     /// not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,

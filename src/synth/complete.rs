@@ -696,33 +696,35 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             };
             // Maximizing (a simulator domain, whose runs are long), the other seeds run in
             // parallel; their results are taken in seed order, so the search is the same.
-            let mut parallel: Vec<Option<(exec::Run, Option<exec::Checkpoint<D>>)>> = Vec::new();
+            type Done<D> = (exec::Run, Option<exec::Checkpoint<D>>, Counters);
+            let mut parallel: Vec<Option<Done<D>>> = Vec::new();
             if maximize {
                 use rayon::prelude::*;
                 let prog = &prog;
                 let runs: Vec<_> = (0..n)
                     .into_par_iter()
                     .map(|i| {
-                        let mut c = Counters::default();
-                        let r = (i != search).then(|| {
+                        (i != search).then(|| {
+                            let mut c = Counters::default();
                             let mut copy = prog.clone();
-                            self.run_seed(i, &mut copy, other_mode, parent, &mut c)
-                        });
-                        (r, c)
+                            let (r, cp) = self.run_seed(i, &mut copy, other_mode, parent, &mut c);
+                            (r, cp, c)
+                        })
                     })
                     .collect();
-                for (r, c) in runs {
-                    cost.add(c);
-                    parallel.push(r);
-                }
+                parallel = runs;
             }
             for i in 0..n {
                 if i == search {
                     seeds.push((run.clone(), cp.clone()));
                     continue;
                 }
+                // A parallel run's cost counts when it is taken, as a sequential one's does.
                 let (r, c) = match parallel.get_mut(i).and_then(Option::take) {
-                    Some(done) => done,
+                    Some((r, cp, c)) => {
+                        cost.add(c);
+                        (r, cp)
+                    }
                     None => {
                         let mut copy = prog.clone();
                         self.run_seed(i, &mut copy, other_mode, parent, cost)

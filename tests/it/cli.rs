@@ -991,11 +991,9 @@ fn highway_worlds_pictures_and_diagnostics_through_the_binary() {
     ]);
     assert!(out.status.success());
     let svg = std::fs::read_to_string(&svg).expect("svg");
-    assert_eq!(
-        svg.matches("<animateTransform").count(),
-        21,
-        "one per vehicle"
-    );
+    // Per vehicle, its position and its heading.
+    assert_eq!(svg.matches(r#"type="translate""#).count(), 21);
+    assert_eq!(svg.matches(r#"type="rotate""#).count(), 21);
     let bad = write(&dir, "bad.world", "ego 9 10 25\n");
     let out = regusc(&["run", prog, "--env", "highway", "--world", &bad]);
     assert_eq!(out.status.code(), Some(1));

@@ -65,8 +65,9 @@ const RIGHT_IS_CLEAR: Id = 2;
 pub const TTC_BINS: usize = 3;
 /// Loop iterations without a skill after which a run stops (`limit`).
 pub const STALL_ITERATIONS: u64 = 10_000;
-/// At most this many frames are recorded (0.2 s each).
-const MAX_FRAMES: usize = 20_000;
+/// At most this many vehicle poses are recorded in all (frames × vehicles; a frame is 0.2 s): a
+/// world of 1000 vehicles and a large fuel must not fill the memory.
+const MAX_POSES: usize = 2_000_000;
 
 /// One recorded frame: every vehicle's pose, the ego first.
 #[derive(Clone, Debug, PartialEq)]
@@ -123,7 +124,8 @@ impl Highway {
 
     /// The predicates' horizon in one-second TTC bins (the paper's ablation, Sec. 5.4: 2, 3, 4).
     pub fn with_ttc_bins(mut self, bins: usize) -> Highway {
-        self.bins = bins;
+        // highway-env's grid has horizon 10 one-second bins.
+        self.bins = bins.min(10);
         self.observe();
         self
     }
@@ -172,7 +174,12 @@ impl Highway {
     }
 
     fn record(&mut self) {
-        if self.frames.as_ref().is_some_and(|f| f.len() < MAX_FRAMES) {
+        let per_frame = self.scene.vehicles.len().max(1);
+        if self
+            .frames
+            .as_ref()
+            .is_some_and(|f| (f.len() + 1) * per_frame <= MAX_POSES)
+        {
             let f = self.frame();
             if let Some(frames) = self.frames.as_mut() {
                 frames.push(f);

@@ -99,26 +99,39 @@ pub fn svg(frames: &[Frame], animate: bool) -> String {
         Some((px, py, heading.to_degrees(), crashed))
     };
     let count = shown.iter().map(|f| f.vehicles.len()).max().unwrap_or(0);
+    let times = key_times();
+    const AWAY: (f64, f64, f64, bool) = (-100.0, -100.0, 0.0, false);
     for i in 0..count {
         let colour = if i == 0 { "#2a7fff" } else { "#e0c341" };
-        let first = pose(&shown[0], i).unwrap_or((-100.0, -100.0, 0.0, false));
+        let first = pose(&shown[0], i).unwrap_or(AWAY);
+        // The position on an outer group, the heading on an inner one: an animated transform
+        // replaces its element's whole transform.
         let _ = write!(
             out,
-            r#"<g transform="translate({:.2} {:.2}) rotate({:.2})">"#,
-            first.0, first.1, first.2
+            r#"<g transform="translate({:.2} {:.2})">"#,
+            first.0, first.1
         );
-        if animate && n > 1 {
-            let values = |k: usize| {
-                let p = pose(&shown[k.min(n - 1)], i).unwrap_or((-100.0, -100.0, 0.0, false));
-                format!("{:.2} {:.2}", p.0, p.1)
-            };
-            let mut v: Vec<String> = (0..n).map(values).collect();
-            v.push(values(n - 1));
+        let animated = animate && n > 1;
+        let track = |f: &dyn Fn((f64, f64, f64, bool)) -> String| {
+            let mut v: Vec<String> = (0..n)
+                .map(|k| f(pose(&shown[k], i).unwrap_or(AWAY)))
+                .collect();
+            v.push(f(pose(&shown[n - 1], i).unwrap_or(AWAY)));
+            v.join(";")
+        };
+        if animated {
             let _ = write!(
                 out,
-                r#"<animateTransform attributeName="transform" type="translate" values="{}" keyTimes="{}" dur="{dur:.2}s" repeatCount="indefinite"/>"#,
-                v.join(";"),
-                key_times()
+                r#"<animateTransform attributeName="transform" type="translate" values="{}" keyTimes="{times}" dur="{dur:.2}s" repeatCount="indefinite"/>"#,
+                track(&|p| format!("{:.2} {:.2}", p.0, p.1))
+            );
+        }
+        let _ = write!(out, r#"<g transform="rotate({:.2})">"#, first.2);
+        if animated {
+            let _ = write!(
+                out,
+                r#"<animateTransform attributeName="transform" type="rotate" values="{}" keyTimes="{times}" dur="{dur:.2}s" repeatCount="indefinite"/>"#,
+                track(&|p| format!("{:.2}", p.2))
             );
         }
         let (l, wd) = (LENGTH * SCALE, WIDTH * SCALE);
@@ -134,7 +147,7 @@ pub fn svg(frames: &[Frame], animate: bool) -> String {
             -l / 2.0,
             -wd / 2.0
         );
-        if animate && n > 1 {
+        if animated {
             if let Some(k) = shown
                 .iter()
                 .position(|f| f.vehicles.get(i).is_some_and(|v| v.3))
@@ -146,7 +159,7 @@ pub fn svg(frames: &[Frame], animate: bool) -> String {
                 );
             }
         }
-        out.push_str("</rect></g>\n");
+        out.push_str("</rect></g></g>\n");
     }
     let _ = writeln!(
         out,

@@ -272,8 +272,11 @@ impl Scene {
         let mut s = Scene {
             road,
             vehicles,
-            on_lane: vec![Vec::new(); road.lanes],
+            on_lane: Vec::new(),
         };
+        // Room for every vehicle in every lane: rebuilding the index never allocates.
+        let n = s.vehicles.len();
+        s.on_lane = (0..road.lanes).map(|_| Vec::with_capacity(n)).collect();
         s.index_lanes();
         s
     }
@@ -461,7 +464,7 @@ impl Scene {
             }
             Meta::LaneRight | Meta::LaneLeft => {
                 let to = if meta == Meta::LaneRight {
-                    (v.target_lane + 1).min(road.lanes - 1)
+                    (v.target_lane + 1).min(road.lanes.saturating_sub(1))
                 } else {
                     v.target_lane.saturating_sub(1)
                 };

@@ -4,8 +4,9 @@
 //! - The search maximizes the mean episode reward (`Params::maximize`): the artifact keeps the best
 //!   program its budget finds, and no highway task is ever "solved".
 //! - Six search seeds mixing the densities, as the artifact's search seed and support seeds do (two
-//!   at 0.2 and three at 1.0 besides its 0.2 search seed): for `--task highway`, seeds
-//!   `seed + 1000·k` with `k` even are drawn at density 0.2 and the odd ones at 1.0.
+//!   at 0.2 and three at 1.0 besides its 0.2 search seed): for `--task highway`, a seed `s` is drawn
+//!   at density 0.2 when `s / 1000` is even and at 1.0 when it is odd (with `--seed 0`, the seeds
+//!   `1000·k` alternate).
 //! - Loops may run on `true` (the artifact's `WHILE(all_true)`).
 //! - λ 0.2, 80 pops per sketch, the tree's Cp 0.2, and the budget of 2·10⁵ environment steps.
 //! - One round: held-out validation measures the program (success: no crash); failing seeds do

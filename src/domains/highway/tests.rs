@@ -285,4 +285,11 @@ fn bad_world_files_are_diagnostics() {
     assert_eq!(code("ego 1 -5 25\n"), "E0413");
     assert_eq!(code("ego 1 10 25\nvehicle 1 20 20 0.5\n"), "E0413");
     assert_eq!(code("ego 99999999999999999999 10 25\n"), "E0404");
+    assert_eq!(code("ego 18446744073709551615 10 25\n"), "E0413");
+    assert_eq!(code("lanes 0\nego 0 10 25\n"), "E0413");
+    assert_eq!(code("ego 5 10 25\nlanes 4\n"), "E0413");
+    assert_eq!(code("ego 1 inf 25\n"), "E0404");
+    assert_eq!(code("fuel 1000001\nego 1 10 25\n"), "E0411");
+    let crowd = "vehicle 1 10 20\n".repeat(world::MAX_VEHICLES + 1);
+    assert_eq!(code(&format!("ego 1 5 25\n{crowd}")), "E0411");
 }

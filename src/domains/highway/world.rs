@@ -240,7 +240,13 @@ impl World {
                         return Err(err(head, WorldErrorKind::Duplicate("lanes")));
                     }
                     let n = whole(args[0]).map_err(|k| err(args[0], k))?;
-                    if n == 0 || n > MAX_LANES as u64 {
+                    if n == 0 {
+                        return Err(err(
+                            args[0],
+                            WorldErrorKind::OffRoad("a road of 0 lanes".into()),
+                        ));
+                    }
+                    if n > MAX_LANES as u64 {
                         return Err(err(
                             args[0],
                             WorldErrorKind::TooLarge(format!("a road of {n} lanes")),
@@ -363,8 +369,14 @@ fn placed<'a>(args: &[Word<'a>], other: bool) -> Result<Placed, (Word<'a>, World
         }
         _ => None,
     };
+    if lane >= MAX_LANES as u64 {
+        return Err((
+            args[0],
+            WorldErrorKind::OffRoad(format!("lane {lane}; a road has at most {MAX_LANES}")),
+        ));
+    }
     Ok(Placed {
-        lane: lane.min(u32::MAX as u64) as usize,
+        lane: lane as usize,
         x,
         speed,
         delta,
