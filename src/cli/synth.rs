@@ -250,8 +250,8 @@ where
                 Ok(sk) => Some(sk),
                 Err(span) => {
                     let d = Diagnostic::error("E0510", "the synthesizer cannot complete this sketch")
-                        .with_label(span, "not a skill call, a hole, or a loop or branch on one literal")
-                        .with_hint("sketches are made of `while`/`if` on `p()` or `not p()`, skill calls and `??` holes");
+                        .with_label(span, "not a skill call, a hole, or a loop or branch on one literal or `true`")
+                        .with_hint("sketches are made of `while`/`if` on `p()`, `not p()` or `true`, skill calls and `??` holes");
                     err!("{}", s.render(&[d], ctx.color));
                     return 1;
                 }

@@ -692,3 +692,58 @@ fn a_while_true_sketch_is_completed() {
         "{program}"
     );
 }
+
+/// The same agreement on highway: its library programs (`while (true)`, crashes, fuel) and a
+/// program whose loop stalls, on 50 seeds of both tasks.
+#[test]
+fn the_synthesizers_runs_agree_with_the_interpreter_on_highway() {
+    use regusc::domains::highway::{Highway, Task as HTask, HIGHWAY};
+    use regusc::synth::exec::{self, Stop};
+    let dir = crate::support::root().join("programs/highway");
+    let mut sources: Vec<(String, String)> = crate::fixtures::walk(&dir)
+        .into_iter()
+        .map(|f| {
+            let name = f.display().to_string();
+            (name, std::fs::read_to_string(&f).expect("readable"))
+        })
+        .collect();
+    sources.push((
+        "stalls".into(),
+        "import highway;\nwhile (true) {\n    if (frontIsClear()) {\n        faster();\n    }\n}\n"
+            .into(),
+    ));
+    let mut stalled = 0;
+    let mut compared = 0;
+    for (name, src) in &sources {
+        let mut s = Session::with_env("highway");
+        let id = s.add_source(name, src);
+        let p = s.compile(id).program.expect("compiles");
+        let vocab = Vocabulary::new(&p.declarations, &HIGHWAY);
+        let Ok(sk) = synth::sketch_from_ir(&p, &vocab) else {
+            continue; // `else if`: not in the synthesizer's language
+        };
+        compared += 1;
+        let table = vocab.table();
+        for task in HTask::ALL {
+            for seed in 0..50 {
+                let mut a = Highway::new(task);
+                a.reset_seed(seed);
+                let mut b = a.clone();
+                let o = regusc::eval::run(&p, &mut a, regusc::eval::Limits::default());
+                let mut prog = sk.clone();
+                let r = exec::run(&mut prog, &mut b, &table, exec::Mode::Forced);
+                let Stop::Done(t) = r.stop else {
+                    panic!("{name}: a program without holes stopped at {:?}", r.stop)
+                };
+                assert_eq!(
+                    (o.reward, o.steps, o.terminated_by, o.skills),
+                    (r.reward, b.steps(), t, r.skills),
+                    "{name} {task:?} seed {seed}"
+                );
+                stalled += usize::from(t == regusc::domain::Termination::Limit);
+            }
+        }
+    }
+    assert!(stalled > 0, "the stalling program never stalled");
+    assert!(compared >= 5, "only {compared} programs compared");
+}
