@@ -79,6 +79,32 @@ fn evaluate<D: Domain + Send>(
     }
 }
 
+/// The `.regus` files of a folder of the library, sorted.
+fn programs(folder: &str) -> Vec<std::path::PathBuf> {
+    let dir = crate::support::root().join(folder);
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect(folder)
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "regus"))
+        .collect();
+    files.sort();
+    files
+}
+
+/// The header of a program states what `row` measured on `on` (`seeds 0..1000`).
+fn assert_claim(src: &str, row: &Row, on: &str) {
+    let claim = format!(
+        "// measured on {on}: success {:.1}%, mean reward {:.3}",
+        row.success * 100.0,
+        row.mean
+    );
+    assert!(
+        src.lines().any(|l| l == claim),
+        "{}: the header must state `{claim}`",
+        row.name
+    );
+}
+
 /// The programs of one folder as a table; every header states its figures, and (with `solved`)
 /// every `<task>.regus` solves every seed. Returns the table and the number of main programs.
 fn table(
@@ -87,13 +113,7 @@ fn table(
     solved: bool,
     eval: impl Fn(&std::path::Path, &str, Range<u64>) -> Row,
 ) -> (String, usize) {
-    let dir = crate::support::root().join(folder);
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .expect(folder)
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "regus"))
-        .collect();
-    files.sort();
+    let files = programs(folder);
     let mut table = String::from(
         "program                               mean    std     success  terminated by\n",
     );
@@ -103,18 +123,7 @@ fn table(
         let task = name.split('.').next().expect("stem").to_string();
         let row = eval(f, &task, seeds.clone());
         let src = std::fs::read_to_string(f).expect("utf-8");
-        let claim = format!(
-            "// measured on seeds {}..{}: success {:.1}%, mean reward {:.3}",
-            seeds.start,
-            seeds.end,
-            row.success * 100.0,
-            row.mean
-        );
-        assert!(
-            src.lines().any(|l| l == claim),
-            "{}: the header must state `{claim}`",
-            row.name
-        );
+        assert_claim(&src, &row, &format!("seeds {}..{}", seeds.start, seeds.end));
         // The main program of each task (`<task>.regus`) solves every seed.
         if row.name.matches('.').count() == 1 {
             mains += 1;
@@ -183,13 +192,7 @@ fn the_artifact_minigrid_programs_on_seeds_1_to_999() {
 #[test]
 fn every_highway_program_on_300_seeds_of_both_tasks() {
     use regusc::domains::highway::{Highway, Task};
-    let dir = crate::support::root().join("programs/highway");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .expect("programs/highway")
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "regus"))
-        .collect();
-    files.sort();
+    let files = programs("programs/highway");
     assert!(files.iter().any(|f| file_name(f) == "highway.regus"));
     let mut table = String::from(
         "program                          task           mean     std      success  terminated by\n",
@@ -198,17 +201,7 @@ fn every_highway_program_on_300_seeds_of_both_tasks() {
         let src = std::fs::read_to_string(f).expect("utf-8");
         for task in Task::ALL {
             let row = evaluate(f, "highway", 0..300, || Highway::new(task));
-            let claim = format!(
-                "// measured on seeds 0..300 of {}: success {:.1}%, mean reward {:.3}",
-                task.name(),
-                row.success * 100.0,
-                row.mean
-            );
-            assert!(
-                src.lines().any(|l| l == claim),
-                "{}: the header must state `{claim}`",
-                row.name
-            );
+            assert_claim(&src, &row, &format!("seeds 0..300 of {}", task.name()));
             table.push_str(&format!(
                 "{:<32} {:<14} {:>7.4}  {:>7.4}  {:>6.1}%  {}\n",
                 row.name,

@@ -323,11 +323,35 @@ fn a_loop_keeping_its_exit_never_marks_it_itself() {
     assert!(in_loop(&source).contains("put(marker);"), "{source}");
 }
 
+/// Runs `p` with `eval` and its sketch `sk` with `synth::exec` from the state `d`, and asserts the
+/// same reward, fuel counter, stop and skills; returns the stop.
+fn exec_agrees_with_eval<D: Domain + Clone>(
+    p: &regusc::ir::Program,
+    sk: &[regusc::synth::prog::Stmt],
+    table: &regusc::synth::exec::Table<'_>,
+    mut d: D,
+    what: &str,
+) -> regusc::domain::Termination {
+    use regusc::synth::exec::{self, Stop};
+    let mut b = d.clone();
+    let o = regusc::eval::run(p, &mut d, regusc::eval::Limits::default());
+    let mut prog = sk.to_vec();
+    let r = exec::run(&mut prog, &mut b, table, exec::Mode::Forced);
+    let Stop::Done(t) = r.stop else {
+        panic!("{what}: a program without holes stopped at {:?}", r.stop)
+    };
+    assert_eq!(
+        (o.reward, o.steps, o.terminated_by, o.skills),
+        (r.reward, b.steps(), t, r.skills),
+        "{what}"
+    );
+    t
+}
+
 /// `synth::exec` (the synthesizer's runs) and `eval` (the interpreter) agree: on every library program
 /// the synthesizer can express, the same reward, fuel and stop on 50 seeds.
 #[test]
 fn the_synthesizers_runs_agree_with_the_interpreter() {
-    use regusc::synth::exec::{self, Stop};
     let dir = crate::support::root().join("programs/karel");
     let mut compared = 0;
     for f in crate::fixtures::walk(&dir) {
@@ -346,20 +370,9 @@ fn the_synthesizers_runs_agree_with_the_interpreter() {
         };
         let table = vocab.table();
         for seed in 0..50 {
-            let mut a = Karel::new(task);
-            a.reset_seed(seed);
-            let mut b = a.clone();
-            let o = regusc::eval::run(&p, &mut a, regusc::eval::Limits::default());
-            let mut prog = sk.clone();
-            let r = exec::run(&mut prog, &mut b, &table, exec::Mode::Forced);
-            let Stop::Done(t) = r.stop else {
-                panic!("{name}: a program without holes stopped at {:?}", r.stop)
-            };
-            assert_eq!(
-                (o.reward, o.steps, o.terminated_by, o.skills),
-                (r.reward, b.steps(), t, r.skills),
-                "{name} seed {seed}"
-            );
+            let mut d = Karel::new(task);
+            d.reset_seed(seed);
+            exec_agrees_with_eval(&p, &sk, &table, d, &format!("{name} seed {seed}"));
         }
         compared += 1;
     }
@@ -529,47 +542,34 @@ fn a_starting_program_has_its_procedure_calls_inlined() {
 fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
     use crate::support::{regusc, scratch, write};
     let dir = scratch("synth", "highway-max");
-    let out = regusc(&[
-        "synth",
-        "--env",
-        "highway",
-        "--task",
-        "highway",
-        "--max-env-steps",
-        "20000",
-        "--holdout",
-        "100",
-        "--threads",
-        "3",
-        "--format",
-        "json",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let search = |threads: &str| -> serde_json::Value {
+        let out = regusc(&[
+            "synth",
+            "--env",
+            "highway",
+            "--task",
+            "highway",
+            "--max-env-steps",
+            "20000",
+            "--holdout",
+            "100",
+            "--threads",
+            threads,
+            "--format",
+            "json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).expect("json")
+    };
+    let v = search("3");
     let program = v["program"].as_str().expect("program");
     assert!(program.contains("import highway;"));
     // The other seeds run in parallel; one thread finds the same program after the same work.
-    let one = regusc(&[
-        "synth",
-        "--env",
-        "highway",
-        "--task",
-        "highway",
-        "--max-env-steps",
-        "20000",
-        "--holdout",
-        "100",
-        "--threads",
-        "1",
-        "--format",
-        "json",
-    ]);
-    assert!(one.status.success());
-    let w: serde_json::Value = serde_json::from_slice(&one.stdout).expect("json");
+    let w = search("1");
     let body = |p: &str| {
         p.lines()
             .filter(|l| !l.starts_with("// "))
@@ -698,7 +698,6 @@ fn a_while_true_sketch_is_completed() {
 #[test]
 fn the_synthesizers_runs_agree_with_the_interpreter_on_highway() {
     use regusc::domains::highway::{Highway, Task as HTask, HIGHWAY};
-    use regusc::synth::exec::{self, Stop};
     let dir = crate::support::root().join("programs/highway");
     let mut sources: Vec<(String, String)> = crate::fixtures::walk(&dir)
         .into_iter()
@@ -726,20 +725,10 @@ fn the_synthesizers_runs_agree_with_the_interpreter_on_highway() {
         let table = vocab.table();
         for task in HTask::ALL {
             for seed in 0..50 {
-                let mut a = Highway::new(task);
-                a.reset_seed(seed);
-                let mut b = a.clone();
-                let o = regusc::eval::run(&p, &mut a, regusc::eval::Limits::default());
-                let mut prog = sk.clone();
-                let r = exec::run(&mut prog, &mut b, &table, exec::Mode::Forced);
-                let Stop::Done(t) = r.stop else {
-                    panic!("{name}: a program without holes stopped at {:?}", r.stop)
-                };
-                assert_eq!(
-                    (o.reward, o.steps, o.terminated_by, o.skills),
-                    (r.reward, b.steps(), t, r.skills),
-                    "{name} {task:?} seed {seed}"
-                );
+                let mut d = Highway::new(task);
+                d.reset_seed(seed);
+                let t =
+                    exec_agrees_with_eval(&p, &sk, &table, d, &format!("{name} {task:?} {seed}"));
                 stalled += usize::from(t == regusc::domain::Termination::Limit);
             }
         }
