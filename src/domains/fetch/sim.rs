@@ -1,0 +1,551 @@
+//! The Fetch scene on rapier3d: a table, a 5 cm block, an optional L-shaped hook and bumps, and the
+//! Fetch end effector as gymnasium-robotics drives it (`regus-other-domains.md` §3).
+//!
+//! - **The gripper** is a kinematic palm (the grip site is its origin) with two dynamic finger pads
+//!   on prismatic joints. One env step takes a 4-D action clipped to [−1, 1]: the mocap target is
+//!   put 0.05 m × the first three components from where the gripper is (gymnasium-robotics'
+//!   `reset_mocap2body_xpos`, then `mocap_pos += delta`), and MuJoCo's soft weld (solref 0.02, 1)
+//!   drags the gripper toward it: a critically damped spring, ẍ = 2500·(target − x) − 100·ẋ.
+//!   Measured in MuJoCo: a 5 cm command moves the grip 2.9 cm on the first step and 3.2 cm on the
+//!   next (`bench/fetch/NOTES.md`); the spring gives 3.1 and 3.3. The palm is a dynamic body (no
+//!   gravity, no rotation) pulled by that spring as a force on the whole gripper's mass, so that
+//!   what it meets (the table, the block under a pad) stops it, as MuJoCo's soft weld yields; a
+//!   kinematic palm would drive a pad through the block and the block into the table. The target
+//!   stays inside the arm's reach (`REACH`).
+//! - **The fingers** are MuJoCo's position actuators: each pad's motor pulls its joint toward
+//!   `clamp(q + a₄, 0, 0.2)` with the actuator's gain (30 000 N/m) and the joint's damping
+//!   (1000 N·s/m), where q is the joint's position at the start of the step (gymnasium-robotics'
+//!   `ctrl_set_action` sets `ctrl = qpos + action` once per step); the joint range is [0, 0.05].
+//!   +1 opens fully, −1 squeezes, 0 holds the fingers where they are.
+//! - **The block** is held by the pads' contact and friction only: nothing welds it to the gripper.
+//!
+//! Positions are reported in MuJoCo's world frame (z up, the table top at 0.4).
+
+use ::nalgebra::Vector3;
+use rapier3d::prelude::*;
+
+/// A point or offset in the world frame (metres).
+pub type V3 = Vector3<f64>;
+
+/// Physics substeps per env step (gymnasium-robotics' `n_substeps`).
+pub const SUBSTEPS: usize = 20;
+/// MuJoCo's timestep in the Fetch models.
+pub const DT: f64 = 0.002;
+/// The palm moves at most this far per env step (per axis): gymnasium-robotics' `pos_ctrl *= 0.05`.
+pub const MAX_MOVE: f64 = 0.05;
+/// The table top's height.
+pub const TABLE_TOP: f64 = 0.4;
+/// Half the block's edge (a 5 cm cube).
+pub const BLOCK_HALF: f64 = 0.025;
+/// The block's mass (kg), as in `pick_and_place.xml`.
+pub const BLOCK_MASS: f64 = 2.0;
+/// The finger joints' range.
+pub const FINGER_MAX: f64 = 0.05;
+/// The finger actuators' control range (`ctrlrange="0 0.2"`).
+const CTRL_MAX: f64 = 0.2;
+/// The finger actuators' gain (N/m), as in MuJoCo.
+const FINGER_KP: f64 = 30_000.0;
+/// A finger link's mass (kg), as in MuJoCo. MuJoCo adds the joint's armature (100) to the
+/// finger's inertia along its slide only; a rapier body has one mass for every direction, and a
+/// 104 kg pad would be thrown about by the palm's accelerations (the weld reaches ~125 m/s²).
+const FINGER_MASS: f64 = 4.0;
+/// The finger joints' damping (N·s/m). MuJoCo's is 1000 on 104 kg of inertia; on the 4 kg pad,
+/// 3000 closes the fingers on the block in MuJoCo's two steps (0.0305, 0.0215 measured there) and
+/// opens them in one.
+const FINGER_KD: f64 = 1_000.0;
+/// The most a finger motor pushes (N). MuJoCo's actuator has no limit; closing on the block it
+/// squeezes with kp·q ≈ 720 N, and the difference between the two fingers' forces keeps the block
+/// centred. The bound only keeps a pathological contact finite.
+const FINGER_MAX_FORCE: f64 = 5_000.0;
+/// The weld's spring: stiffness (1/s²) and damping (1/s) per unit mass.
+const WELD_K: f64 = 2500.0;
+const WELD_C: f64 = 100.0;
+/// Finger pad half extents: along x (width), y (thickness, the slide direction) and z (length).
+const PAD_HALF: [f64; 3] = [0.0135, 0.007, 0.0385];
+/// The palm's own mass (kg); the weld's force moves it and the two 4 kg fingers.
+const PALM_MASS: f64 = 2.0;
+/// The pads' centres are 2 cm above the grip site, so their tips reach 1.85 cm below it.
+const PAD_ABOVE_GRIP: f64 = 0.02;
+const TIP_BELOW_GRIP: f64 = PAD_HALF[2] - PAD_ABOVE_GRIP;
+/// The pad's inner face is this far from the grip site's centre line at joint position 0.
+const FACE_AT_ZERO: f64 = 0.0009;
+/// Where the palm may go: the arm's reach (the hook task's block at x ≥ 1.75 is beyond it) and no
+/// lower than the fingertips touching the table.
+pub const REACH: ([f64; 3], [f64; 3]) = (
+    [1.0, 0.2, TABLE_TOP + TIP_BELOW_GRIP + 0.0005],
+    [1.65, 1.3, 1.0],
+);
+/// Friction of every surface (MuJoCo's default sliding friction).
+const FRICTION: f64 = 1.0;
+/// The contact springs' natural frequency (Hz): stiffer than rapier's default 30 Hz, so that the
+/// pads do not sink into the block (`rapier.md` §3).
+const CONTACT_HZ: f64 = 240.0;
+
+/// How far apart two shapes get a (speculative) contact (m).
+const PREDICTION: f64 = 0.002;
+
+/// The hook: a handle along x and a head at its far end along +y (half extents and the head's
+/// centre in the hook's frame), grasped at `HOOK_SITE` on the handle.
+pub const HOOK_HANDLE: [f64; 3] = [0.4, 0.015, 0.015];
+pub const HOOK_HEAD: [f64; 3] = [0.015, 0.1, 0.015];
+pub const HOOK_HEAD_AT: [f64; 3] = [0.4, 0.085, 0.0];
+/// The hook's position (its observation, `site hook`) in its own frame.
+pub const HOOK_SITE: [f64; 3] = [-0.25, 0.0, 0.0];
+/// Each of the hook's two parts weighs 2 kg (the residual-policy-learning scene).
+const HOOK_PART_MASS: f64 = 2.0;
+
+/// What a scene is built from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// The table's centre and half extents (its top is at `TABLE_TOP`).
+    pub table: (V3, V3),
+    /// The gripper's grip site at the start.
+    pub gripper: V3,
+    /// The block's centre.
+    pub block: V3,
+    /// The hook's site (the hook lies along +x from it, its head toward +y), if the task has one.
+    pub hook: Option<V3>,
+    /// Fixed boxes on the table: centre and half extents.
+    pub bumps: Vec<(V3, V3)>,
+}
+
+/// The physics state. `PhysicsPipeline` is a workspace, so a clone starts a fresh one.
+struct Physics {
+    params: IntegrationParameters,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    joints: ImpulseJointSet,
+    multibody: MultibodyJointSet,
+    soft: SoftBodySet,
+    ccd: CCDSolver,
+}
+
+impl Clone for Physics {
+    fn clone(&self) -> Physics {
+        Physics {
+            params: self.params,
+            pipeline: PhysicsPipeline::new(),
+            islands: self.islands.clone(),
+            broad_phase: self.broad_phase.clone(),
+            narrow_phase: self.narrow_phase.clone(),
+            bodies: self.bodies.clone(),
+            colliders: self.colliders.clone(),
+            joints: self.joints.clone(),
+            multibody: self.multibody.clone(),
+            soft: self.soft.clone(),
+            ccd: self.ccd.clone(),
+        }
+    }
+}
+
+impl Physics {
+    fn step(&mut self) {
+        self.pipeline.step(
+            Vector::new(0.0, 0.0, -9.81),
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.joints,
+            &mut self.multibody,
+            &mut self.soft,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+    }
+}
+
+impl std::fmt::Debug for Physics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Physics { .. }")
+    }
+}
+
+/// A Fetch scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    phys: Physics,
+    palm: RigidBodyHandle,
+    /// The +y pad and the −y pad.
+    pads: [RigidBodyHandle; 2],
+    fingers: [ImpulseJointHandle; 2],
+    block: RigidBodyHandle,
+    hook: Option<RigidBodyHandle>,
+
+    /// Env steps taken.
+    steps: u64,
+}
+
+fn v(p: V3) -> Vector {
+    Vector::new(p.x as f32, p.y as f32, p.z as f32)
+}
+
+fn p3(a: [f64; 3]) -> V3 {
+    V3::new(a[0], a[1], a[2])
+}
+
+fn from(p: Vector) -> V3 {
+    V3::new(p.x as f64, p.y as f64, p.z as f64)
+}
+
+fn cuboid(half: V3) -> ColliderBuilder {
+    ColliderBuilder::cuboid(half.x as f32, half.y as f32, half.z as f32).friction(FRICTION as f32)
+}
+
+impl Scene {
+    pub fn new(layout: &Layout) -> Scene {
+        let mut params = IntegrationParameters {
+            dt: DT as f32,
+            ..IntegrationParameters::default()
+        };
+        params.contact_softness.natural_frequency = CONTACT_HZ as f32;
+        params.num_solver_iterations = 4;
+        // Speculative contacts start 2 mm out, not rapier's 2 cm: a pad passing 1 cm beside
+        // the block's edge on its way down otherwise pushed the block into the table.
+        params.normalized_prediction_distance = PREDICTION as f32;
+        let mut phys = Physics {
+            params,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::default(),
+            narrow_phase: NarrowPhase::new(),
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            joints: ImpulseJointSet::new(),
+            multibody: MultibodyJointSet::new(),
+            soft: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+        };
+        let fixed = |phys: &mut Physics, centre: V3, half: V3| {
+            let b = phys
+                .bodies
+                .insert(RigidBodyBuilder::fixed().translation(v(centre)));
+            phys.colliders
+                .insert_with_parent(cuboid(half), b, &mut phys.bodies);
+        };
+        fixed(&mut phys, layout.table.0, layout.table.1);
+        // The floor, where a block pushed off the table ends up.
+        fixed(
+            &mut phys,
+            V3::new(1.3, 0.75, -0.05),
+            V3::new(3.0, 3.0, 0.05),
+        );
+        for &(c, h) in &layout.bumps {
+            fixed(&mut phys, c, h);
+        }
+
+        let grip = clamp_reach(layout.gripper);
+        let palm = phys.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(v(grip))
+                .lock_rotations()
+                .gravity_scale(0.0)
+                .can_sleep(false),
+        );
+        // The palm's body above the pads, so that the gripper cannot pass through what it meets
+        // from above.
+        let palm_half = V3::new(0.02, 0.06, 0.01);
+        let palm_z = PAD_ABOVE_GRIP + PAD_HALF[2] + palm_half.z;
+        let palm_volume = 8.0 * palm_half.x * palm_half.y * palm_half.z;
+        phys.colliders.insert_with_parent(
+            cuboid(palm_half)
+                .translation(Vector::new(0.0, 0.0, palm_z as f32))
+                .density((PALM_MASS / palm_volume) as f32),
+            palm,
+            &mut phys.bodies,
+        );
+        let pad_z = PAD_ABOVE_GRIP;
+        let mut pads = [palm; 2];
+        let mut fingers = [ImpulseJointHandle::invalid(); 2];
+        for (k, side) in [1.0f64, -1.0].into_iter().enumerate() {
+            let offset = FACE_AT_ZERO + FINGER_MAX + PAD_HALF[1];
+            let centre = grip + V3::new(0.0, side * offset, pad_z);
+            let pad = phys.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(v(centre))
+                    .gravity_scale(0.0)
+                    .can_sleep(false),
+            );
+            let volume = 8.0 * PAD_HALF[0] * PAD_HALF[1] * PAD_HALF[2];
+            phys.colliders.insert_with_parent(
+                cuboid(p3(PAD_HALF)).density((FINGER_MASS / volume) as f32),
+                pad,
+                &mut phys.bodies,
+            );
+            let axis = Vector::new(0.0, side as f32, 0.0);
+            let joint = PrismaticJointBuilder::new(axis)
+                .local_anchor1(Vector::new(
+                    0.0,
+                    (side * (FACE_AT_ZERO + PAD_HALF[1])) as f32,
+                    pad_z as f32,
+                ))
+                .local_anchor2(Vector::ZERO)
+                .limits([0.0, FINGER_MAX as f32])
+                .motor_model(MotorModel::ForceBased)
+                .motor_position(FINGER_MAX as f32, FINGER_KP as f32, FINGER_KD as f32)
+                .motor_max_force(FINGER_MAX_FORCE as f32)
+                .contacts_enabled(false);
+            fingers[k] = phys.joints.insert(palm, pad, joint, true);
+            pads[k] = pad;
+        }
+
+        let block_half = V3::repeat(BLOCK_HALF);
+        let block = phys.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(v(layout.block))
+                .can_sleep(false),
+        );
+        phys.colliders.insert_with_parent(
+            cuboid(block_half).density((BLOCK_MASS / (8.0 * BLOCK_HALF.powi(3))) as f32),
+            block,
+            &mut phys.bodies,
+        );
+
+        let hook = layout.hook.map(|site| {
+            let origin = site - p3(HOOK_SITE);
+            let h = phys.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(v(origin))
+                    .can_sleep(false),
+            );
+            let volume = |a: [f64; 3]| 8.0 * a[0] * a[1] * a[2];
+            let density = 2.0 * HOOK_PART_MASS / (volume(HOOK_HANDLE) + volume(HOOK_HEAD));
+            let shapes = vec![
+                (
+                    Pose::IDENTITY,
+                    SharedShape::cuboid(
+                        HOOK_HANDLE[0] as f32,
+                        HOOK_HANDLE[1] as f32,
+                        HOOK_HANDLE[2] as f32,
+                    ),
+                ),
+                (
+                    Pose::from_translation(v(p3(HOOK_HEAD_AT))),
+                    SharedShape::cuboid(
+                        HOOK_HEAD[0] as f32,
+                        HOOK_HEAD[1] as f32,
+                        HOOK_HEAD[2] as f32,
+                    ),
+                ),
+            ];
+            phys.colliders.insert_with_parent(
+                ColliderBuilder::compound(shapes)
+                    .friction(FRICTION as f32)
+                    .density(density as f32),
+                h,
+                &mut phys.bodies,
+            );
+            h
+        });
+
+        Scene {
+            phys,
+            palm,
+            pads,
+            fingers,
+            block,
+            hook,
+            steps: 0,
+        }
+    }
+
+    /// One env step with `action` (clipped to [−1, 1]): 20 substeps of 2 ms.
+    pub fn step(&mut self, action: [f64; 4]) {
+        let a = action.map(|x| x.clamp(-1.0, 1.0));
+        let target = clamp_reach(self.grip() + V3::new(a[0], a[1], a[2]) * MAX_MOVE);
+        let mass = PALM_MASS + 2.0 * FINGER_MASS;
+        for k in 0..2 {
+            let q = self.finger(k);
+            let ctrl = (q + a[3]).clamp(0.0, CTRL_MAX);
+            if let Some(j) = self.phys.joints.get_mut(self.fingers[k], true) {
+                j.data.set_motor_position(
+                    JointAxis::LinX,
+                    ctrl as f32,
+                    FINGER_KP as f32,
+                    FINGER_KD as f32,
+                );
+            }
+        }
+        for _ in 0..SUBSTEPS {
+            if let Some(b) = self.phys.bodies.get_mut(self.palm) {
+                let x = from(b.translation());
+                let vel = from(b.linvel());
+                let force = ((target - x) * WELD_K - vel * WELD_C) * mass;
+                b.reset_forces(false);
+                b.add_force(v(force), true);
+            }
+            self.phys.step();
+        }
+        self.steps += 1;
+    }
+
+    /// The grip site.
+    pub fn grip(&self) -> V3 {
+        from(self.phys.bodies[self.palm].translation())
+    }
+
+    /// The block's centre.
+    pub fn block(&self) -> V3 {
+        from(self.phys.bodies[self.block].translation())
+    }
+
+    /// The hook's site (the point the gripper grasps), if the scene has a hook.
+    pub fn hook(&self) -> Option<V3> {
+        self.hook.map(|h| {
+            let b = &self.phys.bodies[h];
+            from(b.position().transform_point(v(p3(HOOK_SITE))))
+        })
+    }
+
+    /// The hook's pose: its origin and its rotation as a unit quaternion (w, x, y, z).
+    pub fn hook_pose(&self) -> Option<(V3, [f64; 4])> {
+        self.hook.map(|h| {
+            let b = &self.phys.bodies[h];
+            let q = b.rotation();
+            (
+                from(b.translation()),
+                [q.w as f64, q.x as f64, q.y as f64, q.z as f64],
+            )
+        })
+    }
+
+    /// The block's rotation as a unit quaternion (w, x, y, z).
+    pub fn block_rotation(&self) -> [f64; 4] {
+        let q = self.phys.bodies[self.block].rotation();
+        [q.w as f64, q.x as f64, q.y as f64, q.z as f64]
+    }
+
+    /// Finger `k`'s joint position (0 closed, 0.05 open): its pad's inner face's distance from the
+    /// grip site's centre line, less `FACE_AT_ZERO`.
+    pub fn finger(&self, k: usize) -> f64 {
+        let pad = from(self.phys.bodies[self.pads[k]].translation());
+        let side = if k == 0 { 1.0 } else { -1.0 };
+        side * (pad.y - self.grip().y) - PAD_HALF[1] - FACE_AT_ZERO
+    }
+
+    /// The pads' centres (for pictures).
+    pub fn pads(&self) -> [V3; 2] {
+        self.pads.map(|p| from(self.phys.bodies[p].translation()))
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The block's touching contacts: the other body's position and the deepest distance.
+    #[cfg(test)]
+    pub fn block_contacts(&self) -> Vec<(V3, f64)> {
+        let mut out = Vec::new();
+        for c in self.phys.bodies[self.block].colliders() {
+            for pair in self.phys.narrow_phase.contact_pairs_with(*c) {
+                if let Some((_, contact)) = pair.find_deepest_contact() {
+                    let other = if pair.collider1 == *c {
+                        pair.collider2
+                    } else {
+                        pair.collider1
+                    };
+                    let parent = self.phys.colliders[other].parent().unwrap();
+                    out.push((
+                        from(self.phys.bodies[parent].translation()),
+                        contact.dist as f64,
+                    ));
+                }
+            }
+        }
+        out
+    }
+}
+
+/// `p` moved into the palm's reach.
+fn clamp_reach(p: V3) -> V3 {
+    let (lo, hi) = REACH;
+    V3::new(
+        p.x.clamp(lo[0], hi[0]),
+        p.y.clamp(lo[1], hi[1]),
+        p.z.clamp(lo[2], hi[2]),
+    )
+}
+
+/// Pad geometry, for pictures: half extents, and the centre's height above the grip site.
+pub fn pad_geometry() -> (V3, f64) {
+    (p3(PAD_HALF), PAD_HALF[2] - TIP_BELOW_GRIP)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn layout() -> Layout {
+        Layout {
+            table: (V3::new(1.3, 0.75, 0.2), V3::new(0.25, 0.35, 0.2)),
+            gripper: V3::new(1.341935, 0.749101, 0.534724),
+            block: V3::new(1.3, 0.7, TABLE_TOP + BLOCK_HALF),
+            hook: None,
+            bumps: Vec::new(),
+        }
+    }
+
+    fn toward(s: &Scene, target: V3, grip: f64) -> [f64; 4] {
+        let d = (target - s.grip()) * 10.0;
+        [d.x, d.y, d.z, grip]
+    }
+
+    #[test]
+    fn the_fingers_open_close_and_hold_a_lifted_block() {
+        let mut s = Scene::new(&layout());
+        for _ in 0..3 {
+            s.step([0.0, 0.0, 0.0, 1.0]);
+        }
+        assert!(s.finger(0) > 0.045, "open: {}", s.finger(0));
+        let b = s.block();
+        for _ in 0..30 {
+            let a = toward(&s, b + V3::new(0.0, 0.0, 0.08), 0.0);
+            s.step(a);
+        }
+        for _ in 0..20 {
+            let mut a = toward(&s, V3::new(s.grip().x, s.grip().y, b.z - 0.02), 0.0);
+            let d = (b - s.grip()) * 10.0;
+            a[0] = d.x;
+            a[1] = d.y;
+            s.step(a);
+        }
+        eprintln!(
+            "grip {:?} block {:?} q {}",
+            s.grip(),
+            s.block(),
+            s.finger(0)
+        );
+        for _ in 0..5 {
+            s.step([0.0, 0.0, 0.0, -1.0]);
+        }
+        let closed = s.finger(0);
+        eprintln!("closed on block q {closed} {}", s.finger(1));
+        assert!(
+            closed < 0.027 && closed > 0.015,
+            "closed on the block: {closed}"
+        );
+        let goal = V3::new(1.4, 0.8, 0.6);
+        for _ in 0..40 {
+            let a = toward(&s, goal, -1.0);
+            s.step(a);
+        }
+        let held = s.block() - s.grip();
+        eprintln!("held offset {held:?}");
+        assert!((s.block() - goal).norm() < 0.04, "block {:?}", s.block());
+        for _ in 0..10 {
+            s.step([0.0, 0.0, 0.0, 1.0]);
+        }
+        assert!(
+            s.block().z < TABLE_TOP + BLOCK_HALF + 0.005,
+            "dropped: {:?}",
+            s.block()
+        );
+    }
+}
