@@ -49,9 +49,11 @@ const FINGER_KP: f64 = 30_000.0;
 /// finger's inertia along its slide only; a rapier body has one mass for every direction, and a
 /// 104 kg pad would be thrown about by the palm's accelerations (the weld reaches ~125 m/s²).
 const FINGER_MASS: f64 = 4.0;
-/// The finger joints' damping (N·s/m). MuJoCo's is 1000 on 104 kg of inertia; on the 4 kg pad,
-/// 3000 closes the fingers on the block in MuJoCo's two steps (0.0305, 0.0215 measured there) and
-/// opens them in one.
+/// MuJoCo's finger inertia along its slide: the link and the joint's armature (100).
+const FINGER_INERTIA: f64 = 104.0;
+/// The finger joints' damping (N·s/m), MuJoCo's. On the 4 kg pad the fingers close on the block
+/// in one step (MuJoCo, with the armature: two) and open in one (as MuJoCo); 3000 closed in two but
+/// let a held block creep toward one finger until `gripperOpen()` held mid-carry.
 const FINGER_KD: f64 = 1_000.0;
 /// The most a finger motor pushes (N). MuJoCo's actuator has no limit; closing on the block it
 /// squeezes with kp·q ≈ 720 N, and the difference between the two fingers' forces keeps the block
@@ -364,12 +366,20 @@ impl Scene {
         for k in 0..2 {
             let q = self.finger(k);
             let ctrl = (q + a[3]).clamp(0.0, CTRL_MAX);
+            // Opening, the gains are scaled to the pad's mass over MuJoCo's finger inertia (the
+            // link and its armature), so the pad moves as MuJoCo's finger does; closing and
+            // holding they are MuJoCo's, so the squeeze is MuJoCo's.
+            let scale = if ctrl > q {
+                FINGER_MASS / FINGER_INERTIA
+            } else {
+                1.0
+            };
             if let Some(j) = self.phys.joints.get_mut(self.fingers[k], true) {
                 j.data.set_motor_position(
                     JointAxis::LinX,
                     ctrl as f32,
-                    FINGER_KP as f32,
-                    FINGER_KD as f32,
+                    (FINGER_KP * scale) as f32,
+                    (FINGER_KD * scale) as f32,
                 );
             }
         }
