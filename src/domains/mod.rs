@@ -8,13 +8,19 @@
 
 use crate::domain::DomainInfo;
 
+pub mod ant;
 pub mod geom;
 pub mod highway;
 pub mod karel;
 pub mod minigrid;
 
 /// Every domain this build knows, in the order `--help` and diagnostics list them.
-pub static ALL: [&DomainInfo; 3] = [&karel::KAREL, &minigrid::MINIGRID, &highway::HIGHWAY];
+pub static ALL: [&DomainInfo; 4] = [
+    &karel::KAREL,
+    &minigrid::MINIGRID,
+    &highway::HIGHWAY,
+    &ant::ANT,
+];
 
 /// Runs `$body` with the type alias `$D` bound to the domain named `$name` (a `&str`), as
 /// `Some(body)`; `None` for a name no domain has. The one dispatch from a name to a domain's type.
@@ -32,6 +38,10 @@ macro_rules! with_env {
             }
             "highway" => {
                 type $D = $crate::domains::highway::Highway;
+                Some($body)
+            }
+            "ant" => {
+                type $D = $crate::domains::ant::Ant;
                 Some($body)
             }
             _ => None,

@@ -1,0 +1,69 @@
+//! The ant domain's adapter for the command line (`cli::env::Env`): its tasks, world files,
+//! pictures and synthesis settings.
+
+use crate::cli::env::Env;
+use crate::diag::{Diagnostic, IntoDiagnostic};
+use crate::domain::DomainInfo;
+use crate::domains::ant;
+use crate::span::FileId;
+
+impl Env for ant::Ant {
+    type Task = ant::Task;
+    type Spans = ant::WorldSpans;
+
+    fn domain_info() -> &'static DomainInfo {
+        &ant::ANT
+    }
+    fn tasks() -> Vec<ant::Task> {
+        ant::Task::ALL.to_vec()
+    }
+    fn task_name(t: ant::Task) -> &'static str {
+        t.name()
+    }
+    fn task_from_name(name: &str) -> Option<ant::Task> {
+        ant::Task::from_name(name)
+    }
+    fn new(task: ant::Task) -> Self {
+        ant::Ant::new(task)
+    }
+    fn world_text(task: ant::Task, seed: u64) -> String {
+        task.generate(seed).to_text()
+    }
+    fn parse_world(text: &str, file: FileId) -> Result<(ant::World, ant::WorldSpans), Diagnostic> {
+        ant::World::parse_spanned(text, file).map_err(IntoDiagnostic::into_diagnostic)
+    }
+    fn world_task(
+        w: &ant::World,
+        spans: &ant::WorldSpans,
+        flag: Option<ant::Task>,
+        stem: Option<ant::Task>,
+    ) -> Result<ant::Task, Diagnostic> {
+        let requested = flag.or(if w.task.is_none() { stem } else { None });
+        ant::resolve_task(w, spans, requested).map_err(IntoDiagnostic::into_diagnostic)
+    }
+    fn synth_start(task: ant::Task, seed: u64) -> Self {
+        ant::synth::start(task, seed)
+    }
+    fn synth_config(task: ant::Task) -> crate::synth::Config {
+        ant::synth::config(task)
+    }
+    fn set_recording(&mut self, on: bool) {
+        ant::Ant::set_recording(self, on);
+    }
+    fn ascii_frames(&self, _colour: bool) -> Vec<String> {
+        // The maze after every move (turns are drawn with the move that follows them), and the
+        // start.
+        let frames = self.frames();
+        let mut out = Vec::new();
+        for (k, f) in frames.iter().enumerate() {
+            let last = k + 1 == frames.len();
+            if k == 0 || last || frames.get(k + 1).is_some_and(|n| n.moves != f.moves) {
+                out.push(ant::render::ascii(self, &frames[..=k]));
+            }
+        }
+        out
+    }
+    fn svg(&self, animate: bool) -> String {
+        ant::render::svg(self, self.frames(), animate)
+    }
+}

@@ -1,0 +1,325 @@
+//! The ant maze domain (paper Sec. 5.3, Fig. 1; the artifact's setting in
+//! `regus-other-domains.md` §4): a robot must reach a goal in four mazes of different shapes (U,
+//! S, π, W) with one program over range-sensor predicates and `move`/`turnLeft`/`turnRight`.
+//!
+//! - [`maze`] is the geometry and the artifact's map-based predicates, computed exactly as it
+//!   computes them from its hand-made corridor maps (thresholds, probes, line of sight).
+//! - [`sim`] is the robot: a disk of the ant's radius (0.75 m) on rapier2d, driven towards its
+//!   abstract heading with seeded noise. This stands in for the artifact's MuJoCo ant and its
+//!   learned direction primitives (whose weights the artifact does not ship); the quadruped body
+//!   is a later issue.
+//! - `move()` is one control step (0.05 s, 0.1 m at nominal speed; the calibration is in [`sim`]
+//!   and `bench/ant.md`) and costs one unit of fuel; the fuel is 800 moves. `turnLeft()` and
+//!   `turnRight()` only change the abstract heading (`+x → +y → -x → -y`), cost nothing and do not
+//!   step the simulation, as in the artifact. Since only a move changes where the robot is, a run
+//!   that goes 10 000 turns and loop iterations without a move can never end: it stops (`limit`),
+//!   a guard the artifact does not have.
+//! - `present(goal)` holds once, after a move, the robot is within 0.5 m of the goal or has the
+//!   goal in sight within 4 m (the artifact's success). Reaching it earns reward 1 and ends the
+//!   run (`goal`). Before the first move it is false: the artifact's distance is unknown then.
+//! - `frontIsClear()` uses the front threshold 1.2 (the artifact's evaluation setting) except in
+//!   the synthesizer's search, which uses 1.5 (its search setting; [`synth`]).
+
+mod env;
+pub mod maze;
+pub mod render;
+pub mod sim;
+pub mod synth;
+pub mod task;
+pub mod tasks;
+pub mod world;
+
+pub use maze::Heading;
+pub use task::Task;
+pub use world::{resolve_task, World, WorldError, WorldErrorKind, WorldSpans};
+
+use crate::domain::{Domain, DomainInfo, Id, Termination};
+use maze::{Maze, Percept, Sensing, GOAL_REACH, GOAL_SIGHT};
+use sim::{Robot, Scene};
+use std::sync::Arc;
+
+/// The ant domain's declarations; host ids are positions in these lists.
+pub static ANT: DomainInfo = DomainInfo {
+    name: "ant",
+    module: include_str!("../../../stdlib/ant.regus"),
+    predicates: &["frontIsClear", "leftIsClear", "rightIsClear", "present"],
+    skills: &["move", "turnLeft", "turnRight"],
+    objects: &["goal"],
+    tasks: &["antU", "antS", "antPi", "antW"],
+    aliases: &[
+        ("front_is_clear", "frontIsClear()"),
+        ("left_is_clear", "leftIsClear()"),
+        ("right_is_clear", "rightIsClear()"),
+        ("present_goal", "present(goal)"),
+        ("turn_left", "turnLeft()"),
+        ("turn_right", "turnRight()"),
+    ],
+    inverse_skills: &[("turnLeft", "turnRight"), ("turnRight", "turnLeft")],
+    establishes: &[],
+};
+
+const FRONT_IS_CLEAR: Id = 0;
+const LEFT_IS_CLEAR: Id = 1;
+const RIGHT_IS_CLEAR: Id = 2;
+const PRESENT: Id = 3;
+const MOVE: Id = 0;
+const TURN_LEFT: Id = 1;
+const TURN_RIGHT: Id = 2;
+
+/// The artifact's front threshold in its search.
+pub const FRONT_SEARCH: f64 = 1.5;
+/// The artifact's front threshold in its evaluation.
+pub const FRONT_EVAL: f64 = 1.2;
+/// Turns and loop iterations without a move after which a run stops (`limit`).
+pub const STALL: u64 = 10_000;
+/// At most this many frames are recorded.
+const MAX_FRAMES: usize = 200_000;
+
+/// One recorded state: after a move or a turn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    pub x: f64,
+    pub y: f64,
+    pub heading: Heading,
+    pub moves: u64,
+    pub reached: bool,
+}
+
+/// An ant maze episode.
+#[derive(Clone, Debug)]
+pub struct Ant {
+    task: Task,
+    maze: Arc<Maze>,
+    scene: Arc<Scene>,
+    robot: Robot,
+    heading: Heading,
+    goal: (f64, f64),
+    sensing: Sensing,
+    fuel: u64,
+    moves: u64,
+    reached: bool,
+    /// Turns and loop iterations since the last move.
+    idle: u64,
+    percept: Percept,
+    frames: Option<Vec<Frame>>,
+    /// The initial state of the episode (for pictures).
+    start: (f64, f64),
+}
+
+impl Ant {
+    /// An episode of `task` with the evaluation front threshold (seed 0).
+    pub fn new(task: Task) -> Ant {
+        let w = task.generate(0);
+        let maze = Arc::new(w.maze.clone());
+        let scene = Arc::new(Scene::new(&w.maze.walls));
+        let mut a = Ant {
+            task,
+            maze,
+            scene,
+            robot: Robot::new(w.start.0, w.start.1, 0, 0.0),
+            heading: w.heading,
+            goal: w.goal,
+            sensing: Sensing {
+                front: FRONT_EVAL,
+                side: w.side,
+                probe: w.probe,
+                goal_reach: GOAL_REACH,
+                goal_sight: GOAL_SIGHT,
+            },
+            fuel: tasks::FUEL,
+            moves: 0,
+            reached: false,
+            idle: 0,
+            percept: Percept::default(),
+            frames: None,
+            start: w.start,
+        };
+        a.reset_state(&w);
+        a
+    }
+
+    /// The same with another front threshold (the artifact's search uses [`FRONT_SEARCH`]).
+    pub fn with_front(mut self, front: f64) -> Ant {
+        self.sensing.front = front;
+        self.observe();
+        self
+    }
+
+    pub fn task(&self) -> Task {
+        self.task
+    }
+    pub fn maze(&self) -> &Maze {
+        &self.maze
+    }
+    pub fn position(&self) -> (f64, f64) {
+        (self.robot.x, self.robot.y)
+    }
+    pub fn heading(&self) -> Heading {
+        self.heading
+    }
+    pub fn goal(&self) -> (f64, f64) {
+        self.goal
+    }
+    pub fn start(&self) -> (f64, f64) {
+        self.start
+    }
+    pub fn sensing(&self) -> &Sensing {
+        &self.sensing
+    }
+    pub fn reached(&self) -> bool {
+        self.reached
+    }
+    pub fn percept(&self) -> Percept {
+        self.percept
+    }
+
+    pub fn set_recording(&mut self, on: bool) {
+        self.frames = if on { Some(Vec::new()) } else { None };
+        if on {
+            self.record();
+        }
+    }
+
+    /// The recorded frames of the current episode (empty unless recording).
+    pub fn frames(&self) -> &[Frame] {
+        self.frames.as_deref().unwrap_or(&[])
+    }
+
+    pub fn frame(&self) -> Frame {
+        Frame {
+            x: self.robot.x,
+            y: self.robot.y,
+            heading: self.heading,
+            moves: self.moves,
+            reached: self.reached,
+        }
+    }
+
+    fn record(&mut self) {
+        let f = self.frame();
+        if let Some(frames) = self.frames.as_mut() {
+            if frames.len() < MAX_FRAMES {
+                frames.push(f);
+            }
+        }
+    }
+
+    fn observe(&mut self) {
+        self.percept = self
+            .maze
+            .percept(self.robot.x, self.robot.y, self.heading, &self.sensing);
+    }
+}
+
+impl Domain for Ant {
+    type State = World;
+
+    fn info(&self) -> &'static DomainInfo {
+        &ANT
+    }
+
+    fn reset_seed(&mut self, seed: u64) {
+        let w = self.task.generate(seed);
+        self.reset_state(&w);
+    }
+
+    fn reset_state(&mut self, w: &World) {
+        if *self.maze != w.maze {
+            self.maze = Arc::new(w.maze.clone());
+        }
+        if self.scene.walls() != w.maze.walls.as_slice() {
+            self.scene = Arc::new(Scene::new(&w.maze.walls));
+        }
+        self.robot = Robot::new(w.start.0, w.start.1, w.seed, w.noise);
+        self.start = w.start;
+        self.heading = w.heading;
+        self.goal = w.goal;
+        self.sensing.side = w.side;
+        self.sensing.probe = w.probe;
+        self.fuel = w.fuel.unwrap_or(tasks::FUEL);
+        self.moves = 0;
+        self.reached = false;
+        self.idle = 0;
+        self.observe();
+        if let Some(f) = self.frames.as_mut() {
+            f.clear();
+            self.record();
+        }
+    }
+
+    #[inline]
+    fn predicate(&self, pred: Id, _args: &[Id]) -> bool {
+        match pred {
+            FRONT_IS_CLEAR => self.percept.front,
+            LEFT_IS_CLEAR => self.percept.left,
+            RIGHT_IS_CLEAR => self.percept.right,
+            PRESENT => self.reached,
+            _ => false,
+        }
+    }
+
+    fn skill(&mut self, skill: Id, _args: &[Id]) -> f64 {
+        if self.status().is_some() {
+            return 0.0;
+        }
+        let mut reward = 0.0;
+        match skill {
+            MOVE => {
+                self.moves += 1;
+                self.idle = 0;
+                self.robot.step(self.heading, &self.scene);
+                if self
+                    .maze
+                    .goal_present(self.position(), self.goal, &self.sensing)
+                {
+                    self.reached = true;
+                    reward = 1.0;
+                }
+            }
+            TURN_LEFT => {
+                self.idle += 1;
+                self.heading = self.heading.left();
+            }
+            TURN_RIGHT => {
+                self.idle += 1;
+                self.heading = self.heading.right();
+            }
+            _ => {}
+        }
+        self.observe();
+        if self.frames.is_some() {
+            self.record();
+        }
+        reward
+    }
+
+    fn status(&self) -> Option<Termination> {
+        if self.reached {
+            Some(Termination::Goal)
+        } else if self.moves >= self.fuel {
+            Some(Termination::Fuel)
+        } else if self.idle >= STALL {
+            Some(Termination::Limit)
+        } else {
+            None
+        }
+    }
+
+    fn end_iteration(&mut self) {
+        self.idle += 1;
+    }
+
+    fn steps(&self) -> u64 {
+        self.moves
+    }
+
+    /// The robot's centre to the centimetre: unchanged when a move was blocked.
+    fn agent_position(&self) -> u64 {
+        let q = |v: f64| ((v * 100.0).round() as i64 as u64) & 0xffff_ffff;
+        (q(self.robot.x) << 32) | q(self.robot.y)
+    }
+}
+
+#[cfg(test)]
+#[path = "tests.rs"]
+mod tests;

@@ -1,0 +1,247 @@
+//! Drawing ant episodes: the maze as text for the terminal, and SVG (animated with SMIL) for a
+//! browser — the walls, the corridor map, the goal and its sight range, the trajectory, the robot
+//! with its heading, its front reach and its side probes.
+
+use super::maze::{probes, Heading};
+use super::{Ant, Frame};
+use std::fmt::Write as _;
+
+/// Metres per character: columns, rows (a character is about twice as tall as wide).
+const COL_M: f64 = 0.5;
+const ROW_M: f64 = 1.0;
+
+/// The maze as text after `frames` (the last is the current state): `#` walls, `*` where the
+/// robot has been, `G` the goal, the robot as an arrow of its heading; below, the moves, the
+/// position and the predicates.
+pub fn ascii(ant: &Ant, frames: &[Frame]) -> String {
+    let b = ant.maze().bounds();
+    let cols = (((b.x1 - b.x0) / COL_M).ceil() as usize).clamp(1, 400);
+    let rows = (((b.y1 - b.y0) / ROW_M).ceil() as usize).clamp(1, 400);
+    let cell = |x: f64, y: f64| -> Option<(usize, usize)> {
+        let c = ((x - b.x0) / COL_M).floor();
+        let r = ((b.y1 - y) / ROW_M).floor();
+        (c >= 0.0 && r >= 0.0 && (c as usize) < cols && (r as usize) < rows)
+            .then_some((r as usize, c as usize))
+    };
+    let mut grid = vec![vec![' '; cols]; rows];
+    for (r, row) in grid.iter_mut().enumerate() {
+        for (c, ch) in row.iter_mut().enumerate() {
+            let x = b.x0 + (c as f64 + 0.5) * COL_M;
+            let y = b.y1 - (r as f64 + 0.5) * ROW_M;
+            *ch = if ant.maze().walls.iter().any(|w| w.contains(x, y)) {
+                '#'
+            } else {
+                '.'
+            };
+        }
+    }
+    for f in frames {
+        if let Some((r, c)) = cell(f.x, f.y) {
+            grid[r][c] = '*';
+        }
+    }
+    let g = ant.goal();
+    if let Some((r, c)) = cell(g.0, g.1) {
+        grid[r][c] = 'G';
+    }
+    let now = frames.last().copied().unwrap_or_else(|| ant.frame());
+    if let Some((r, c)) = cell(now.x, now.y) {
+        grid[r][c] = match now.heading {
+            Heading::PosX => '>',
+            Heading::PosY => '^',
+            Heading::NegX => '<',
+            Heading::NegY => 'v',
+        };
+    }
+    let mut s = String::new();
+    for row in grid {
+        s.extend(row);
+        s.push('\n');
+    }
+    let p = ant.maze().percept(now.x, now.y, now.heading, ant.sensing());
+    let _ = writeln!(
+        s,
+        "moves {}  at ({:.2}, {:.2}) heading {}  front {} left {} right {}  goal {}",
+        now.moves,
+        now.x,
+        now.y,
+        now.heading.name(),
+        p.front,
+        p.left,
+        p.right,
+        now.reached
+    );
+    s
+}
+
+/// Pixels per metre.
+const SCALE: f64 = 24.0;
+/// Seconds of animation per recorded frame (a move is 0.05 s: the animation runs 2.5 times faster).
+const FRAME_S: f64 = 0.02;
+
+/// A standalone SVG document of the episode. Without `animate` it shows the last state (the
+/// probes coloured green where they read clear); with `animate` the robot follows the recorded
+/// trajectory, its heading and probes turning with it, and holds the last frame for a second.
+pub fn svg(ant: &Ant, frames: &[Frame], animate: bool) -> String {
+    let b = ant.maze().bounds();
+    let (w, h) = ((b.x1 - b.x0) * SCALE, (b.y1 - b.y0) * SCALE);
+    let px = |x: f64| (x - b.x0) * SCALE;
+    let py = |y: f64| (b.y1 - y) * SCALE;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{:.0}" viewBox="0 0 {w:.1} {:.1}">"#,
+        h + 20.0,
+        h + 20.0
+    );
+    let _ = writeln!(s, r##"<rect width="100%" height="100%" fill="#fafafa"/>"##);
+    for a in &ant.maze().areas {
+        let r = a.rect;
+        let _ = writeln!(
+            s,
+            r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="none" stroke="#c8d6e5" stroke-dasharray="3 3"/>"##,
+            px(r.x0),
+            py(r.y1),
+            (r.x1 - r.x0) * SCALE,
+            (r.y1 - r.y0) * SCALE
+        );
+    }
+    for wall in &ant.maze().walls {
+        let _ = writeln!(
+            s,
+            r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="#4a4a4a"/>"##,
+            px(wall.x0),
+            py(wall.y1),
+            (wall.x1 - wall.x0) * SCALE,
+            (wall.y1 - wall.y0) * SCALE
+        );
+    }
+    let sensing = ant.sensing();
+    let g = ant.goal();
+    let _ = writeln!(
+        s,
+        r##"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="none" stroke="#2e8b57" stroke-dasharray="6 4"/>"##,
+        px(g.0),
+        py(g.1),
+        sensing.goal_sight * SCALE
+    );
+    let _ = writeln!(
+        s,
+        r##"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="#2e8b57"/>"##,
+        px(g.0),
+        py(g.1),
+        sensing.goal_reach * SCALE
+    );
+    let st = ant.start();
+    let _ = writeln!(
+        s,
+        r##"<circle cx="{:.1}" cy="{:.1}" r="4" fill="none" stroke="#888"/>"##,
+        px(st.0),
+        py(st.1)
+    );
+    if frames.len() > 1 {
+        let mut pts = String::new();
+        for f in frames {
+            let _ = write!(pts, "{:.1},{:.1} ", px(f.x), py(f.y));
+        }
+        let _ = writeln!(
+            s,
+            r##"<polyline points="{}" fill="none" stroke="#1f6fd1" stroke-width="1.5"/>"##,
+            pts.trim_end()
+        );
+    }
+    let now = frames.last().copied().unwrap_or_else(|| ant.frame());
+    // The robot, drawn at the origin heading +x, moved and turned into place.
+    let p = ant.maze().percept(now.x, now.y, now.heading, sensing);
+    let r = super::maze::ANT_RADIUS * SCALE;
+    let colour = |clear: bool| {
+        if animate {
+            "#999"
+        } else if clear {
+            "#2ca02c"
+        } else {
+            "#d62728"
+        }
+    };
+    let mut robot = String::new();
+    let _ = writeln!(
+        robot,
+        r##"<circle r="{r:.1}" fill="#f4a62a" fill-opacity="0.8" stroke="#8a5a00"/>"##
+    );
+    let _ = writeln!(
+        robot,
+        r##"<line x1="0" y1="0" x2="{:.1}" y2="0" stroke="{}" stroke-width="2"/>"##,
+        sensing.front * SCALE,
+        colour(p.front)
+    );
+    for (side, clear) in [(Heading::PosY, p.left), (Heading::NegY, p.right)] {
+        // In the robot's frame heading +x: left is +y (up in the world, -y in SVG).
+        for (x, y) in probes(0.0, 0.0, Heading::PosX, side, sensing.probe) {
+            let _ = writeln!(
+                robot,
+                r##"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{}"/>"##,
+                x * SCALE,
+                -y * SCALE,
+                colour(clear)
+            );
+        }
+    }
+    let angle = |h: Heading| -> f64 {
+        match h {
+            Heading::PosX => 0.0,
+            Heading::PosY => -90.0,
+            Heading::NegX => 180.0,
+            Heading::NegY => 90.0,
+        }
+    };
+    if animate && frames.len() > 1 {
+        let dur = frames.len() as f64 * FRAME_S + 1.0;
+        let hold = (frames.len() as f64 * FRAME_S) / dur;
+        let mut keys = String::new();
+        let mut moves = String::new();
+        let mut turns = String::new();
+        for (k, f) in frames.iter().enumerate() {
+            let t = k as f64 / (frames.len() - 1) as f64 * hold;
+            let _ = write!(keys, "{t:.5};");
+            let _ = write!(moves, "{:.1} {:.1};", px(f.x), py(f.y));
+            let _ = write!(turns, "{};", angle(f.heading));
+        }
+        keys.push_str("1");
+        let _ = write!(moves, "{:.1} {:.1}", px(now.x), py(now.y));
+        let _ = write!(turns, "{}", angle(now.heading));
+        let _ = writeln!(
+            s,
+            r#"<g><animateTransform attributeName="transform" type="translate" values="{moves}" keyTimes="{keys}" dur="{dur:.2}s" fill="freeze"/>"#
+        );
+        let _ = writeln!(
+            s,
+            r#"<g><animateTransform attributeName="transform" type="rotate" calcMode="discrete" values="{turns}" keyTimes="{keys}" dur="{dur:.2}s" fill="freeze"/>"#
+        );
+        s.push_str(&robot);
+        s.push_str("</g></g>\n");
+    } else {
+        let _ = writeln!(
+            s,
+            r#"<g transform="translate({:.1} {:.1}) rotate({})">"#,
+            px(now.x),
+            py(now.y),
+            angle(now.heading)
+        );
+        s.push_str(&robot);
+        s.push_str("</g>\n");
+    }
+    let _ = writeln!(
+        s,
+        r##"<text x="4" y="{:.1}" font-family="monospace" font-size="12" fill="#333">{} · moves {} · goal {}</text>"##,
+        h + 15.0,
+        ant.task().name(),
+        now.moves,
+        if now.reached {
+            "reached"
+        } else {
+            "not reached"
+        }
+    );
+    s.push_str("</svg>\n");
+    s
+}
