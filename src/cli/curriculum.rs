@@ -78,6 +78,11 @@ struct Step {
     /// Start from an earlier task's program: the completer extends it with conditionals where it
     /// meets states it has not seen (the artifact starts lockedRoom and doorKey so).
     start: Option<String>,
+    /// With `start`: widen the earlier program's conditions over this task's runs too (default
+    /// true). False keeps the conditions the earlier task saw, so that every situation new in this
+    /// task is a breakpoint where a conditional may go (the artifact's Ant hand-over, where both
+    /// tasks have the same predicates).
+    replay_here: Option<bool>,
     /// Wall-clock budget in seconds (default 120).
     timeout: Option<f64>,
     seed: Option<u64>,
@@ -378,9 +383,11 @@ where
                             let fresh = vocab.instances_outside(&known);
                             let before = eval.clone().take(REPLAY).map(|s| D::at_seed(t, s));
                             synth::replay(&mut sk, &vocab, before);
-                            let here = (eval.end..eval.end + REPLAY as u64)
-                                .map(|s| D::at_seed(task, s));
-                            synth::replay(&mut sk, &vocab, here);
+                            if step.replay_here.unwrap_or(true) {
+                                let here = (eval.end..eval.end + REPLAY as u64)
+                                    .map(|s| D::at_seed(task, s));
+                                synth::replay(&mut sk, &vocab, here);
+                            }
                             synth::assume_false(&mut sk, fresh);
                         }
                         Some(sk)
@@ -500,7 +507,8 @@ where
                 }
             }
         }
-        let make = |seed: u64| D::at_seed(task, seed);
+        // The search's own initial states (the ant search's front threshold).
+        let make = |seed: u64| D::synth_start(task, seed);
         if a.format == Format::Human {
             errln!("{name}: synthesizing ...");
         }

@@ -215,3 +215,34 @@ fn every_highway_program_on_300_seeds_of_both_tasks() {
     }
     insta::assert_snapshot!(table);
 }
+
+/// The ant programs (`regusc curriculum programs/ant/curriculum.json --out programs/ant` and the
+/// artifact's hand-written one), each on seeds 0..200 of every maze (a debug build runs about
+/// 20 000 moves a second); each header states these figures and those on seeds 0..1000.
+#[test]
+fn every_ant_program_on_200_seeds_of_every_maze() {
+    use regusc::domains::ant::{Ant, Task};
+    let files = programs("programs/ant");
+    assert!(files.iter().any(|f| file_name(f) == "antU.regus"));
+    assert!(files.iter().any(|f| file_name(f) == "antS.regus"));
+    let mut table = String::from(
+        "program                          task    mean     std      success  terminated by\n",
+    );
+    for f in &files {
+        let src = std::fs::read_to_string(f).expect("utf-8");
+        for task in Task::ALL {
+            let row = evaluate(f, "ant", 0..200, || Ant::new(task));
+            assert_claim(&src, &row, &format!("seeds 0..200 of {}", task.name()));
+            table.push_str(&format!(
+                "{:<32} {:<7} {:>7.4}  {:>7.4}  {:>6.1}%  {}\n",
+                row.name,
+                task.name(),
+                row.mean,
+                row.std,
+                row.success * 100.0,
+                row.terminations
+            ));
+        }
+    }
+    insta::assert_snapshot!(table);
+}

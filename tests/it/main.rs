@@ -4,6 +4,7 @@
 //! fails; regenerate locally with `INSTA_UPDATE=always cargo test` or `cargo insta review`, and read
 //! every snapshot before committing it.
 
+mod ant;
 mod artifact;
 mod cli;
 mod convert;

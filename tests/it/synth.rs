@@ -736,3 +736,50 @@ fn the_synthesizers_runs_agree_with_the_interpreter_on_highway() {
     assert!(stalled > 0, "the stalling program never stalled");
     assert!(compared >= 5, "only {compared} programs compared");
 }
+
+/// The same agreement on the ant mazes: the library programs (the goal, the fuel) and a loop of
+/// turns only (the stall guard), on 20 seeds of every maze.
+#[test]
+fn the_synthesizers_runs_agree_with_the_interpreter_on_ant() {
+    use regusc::domains::ant::{Ant, Task as ATask, ANT};
+    let dir = crate::support::root().join("programs/ant");
+    let mut sources: Vec<(String, String)> = crate::fixtures::walk(&dir)
+        .into_iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "regus"))
+        .map(|f| {
+            let name = f.display().to_string();
+            (name, std::fs::read_to_string(&f).expect("readable"))
+        })
+        .collect();
+    sources.push((
+        "turns".into(),
+        "import ant;\nwhile (not present(goal)) {\n    if (frontIsClear()) {\n        turnLeft();\n    } else {\n        turnRight();\n    }\n}\n".into(),
+    ));
+    let mut ends = std::collections::BTreeSet::new();
+    let mut compared = 0;
+    for (name, src) in &sources {
+        let mut s = Session::with_env("ant");
+        let id = s.add_source(name, src);
+        let p = s.compile(id).program.expect("compiles");
+        let vocab = Vocabulary::new(&p.declarations, &ANT);
+        let Ok(sk) = synth::sketch_from_ir(&p, &vocab) else {
+            continue;
+        };
+        compared += 1;
+        let table = vocab.table();
+        for task in ATask::ALL {
+            for seed in 0..20 {
+                let mut d = Ant::new(task);
+                d.reset_seed(seed);
+                let t =
+                    exec_agrees_with_eval(&p, &sk, &table, d, &format!("{name} {task:?} {seed}"));
+                ends.insert(t.as_str());
+            }
+        }
+    }
+    assert!(compared >= 4, "only {compared} programs compared");
+    assert!(
+        ends.contains("goal") && ends.contains("fuel") && ends.contains("limit"),
+        "{ends:?}"
+    );
+}
