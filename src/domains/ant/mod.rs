@@ -95,6 +95,8 @@ pub struct Ant {
     heading: Heading,
     goal: (f64, f64),
     sensing: Sensing,
+    /// The front threshold of runs whose world sets none.
+    base_front: f64,
     fuel: u64,
     moves: u64,
     reached: bool,
@@ -126,6 +128,7 @@ impl Ant {
                 goal_reach: GOAL_REACH,
                 goal_sight: GOAL_SIGHT,
             },
+            base_front: FRONT_EVAL,
             fuel: tasks::FUEL,
             moves: 0,
             reached: false,
@@ -140,6 +143,7 @@ impl Ant {
 
     /// The same with another front threshold (the artifact's search uses [`FRONT_SEARCH`]).
     pub fn with_front(mut self, front: f64) -> Ant {
+        self.base_front = front;
         self.sensing.front = front;
         self.observe();
         self
@@ -234,6 +238,7 @@ impl Domain for Ant {
         self.start = w.start;
         self.heading = w.heading;
         self.goal = w.goal;
+        self.sensing.front = w.front.unwrap_or(self.base_front);
         self.sensing.side = w.side;
         self.sensing.probe = w.probe;
         self.fuel = w.fuel.unwrap_or(tasks::FUEL);

@@ -206,7 +206,7 @@ pub fn svg(ant: &Ant, frames: &[Frame], animate: bool) -> String {
             let _ = write!(moves, "{:.1} {:.1};", px(f.x), py(f.y));
             let _ = write!(turns, "{};", angle(f.heading));
         }
-        keys.push_str("1");
+        keys.push('1');
         let _ = write!(moves, "{:.1} {:.1}", px(now.x), py(now.y));
         let _ = write!(turns, "{}", angle(now.heading));
         let _ = writeln!(

@@ -63,8 +63,10 @@ impl std::fmt::Debug for Scene {
 
 impl Scene {
     pub fn new(walls: &[Rect]) -> Scene {
-        let mut world = PhysicsWorld::default();
-        world.gravity = Vector::ZERO;
+        let mut world = PhysicsWorld {
+            gravity: Vector::ZERO,
+            ..PhysicsWorld::default()
+        };
         for w in walls {
             let (cx, cy) = w.centre();
             let (hx, hy) = w.half();

@@ -206,6 +206,7 @@ impl Task {
             start,
             goal,
             heading: s.heading,
+            front: None,
             side: s.side,
             probe: s.probe,
             fuel: None,

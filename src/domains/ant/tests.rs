@@ -263,6 +263,27 @@ fn present_goal_is_false_before_the_first_move() {
 }
 
 #[test]
+fn a_world_may_set_the_front_threshold() {
+    let mut w = Task::AntU.generate(0);
+    w.start = (-2.25, -7.6);
+    let mut a = Ant::new(Task::AntU);
+    a.reset_state(&w);
+    assert!(
+        a.predicate(FRONT_IS_CLEAR, &[]),
+        "1.4 m ahead, threshold 1.2"
+    );
+    w.front = Some(1.5);
+    a.reset_state(&w);
+    assert!(!a.predicate(FRONT_IS_CLEAR, &[]));
+    assert_eq!(World::parse(&w.to_text()).unwrap(), w);
+    // The search's states keep 1.5 when the world sets none.
+    let mut s = synth::start(Task::AntU, 0);
+    w.front = None;
+    s.reset_state(&w);
+    assert!(!s.predicate(FRONT_IS_CLEAR, &[]));
+}
+
+#[test]
 fn worlds_round_trip() {
     for t in Task::ALL {
         for seed in [0, 7, 123] {
@@ -345,6 +366,8 @@ fn world_errors_are_diagnostics() {
     // An area map that does not contain the start.
     assert_eq!(code("area 5 5 6 6 6 5 5 6\nstart 0 0\ngoal 2 0\n"), "E0413");
     assert_eq!(code("start 0 0\ngoal 2 0\nside -1\n"), "E0413");
+    assert_eq!(code("start 0 0\ngoal 2 0\nfront -1\n"), "E0413");
+    assert_eq!(code("start 0 0\ngoal 2 0\nfront 1\nfront 2\n"), "E0402");
     let d = World::parse("task antu\nstart 0 0\ngoal 2 0\n")
         .unwrap_err()
         .into_diagnostic();

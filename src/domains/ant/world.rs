@@ -12,6 +12,7 @@
 //! start -2.25 7.5           // the robot's centre
 //! goal 2.25 7.5
 //! heading -y                // +x, +y, -x, -y (or POS_X ..., or east, north, west, south)
+//! front 1.2                 // optional: the front threshold (default: 1.2 in runs, 1.5 in the search)
 //! side 3                    // optional: the side probes' threshold (default 3)
 //! probe 1 1                 // optional: the probes' sideways and lengthwise offsets (default 0.5625 1.125)
 //! fuel 800                  // optional: moves per episode (default 800)
@@ -56,6 +57,8 @@ pub struct World {
     pub start: (f64, f64),
     pub goal: (f64, f64),
     pub heading: Heading,
+    /// The front threshold; `None` is the domain's (1.2, or 1.5 in the synthesizer's search).
+    pub front: Option<f64>,
     pub side: f64,
     pub probe: (f64, f64),
     /// Moves per episode; `None` is the task's 800.
@@ -143,7 +146,7 @@ impl IntoDiagnostic for WorldError {
             TaskMismatch { .. } => "E0417",
         };
         let hint = match &self.kind {
-            UnknownDirective(_) => "the directives are `task`, `wall`, `area`, `start`, `goal`, `heading`, `side`, `probe`, `fuel`, `noise` and `seed`".to_string(),
+            UnknownDirective(_) => "the directives are `task`, `wall`, `area`, `start`, `goal`, `heading`, `front`, `side`, `probe`, `fuel`, `noise` and `seed`".to_string(),
             Duplicate(_) => "keep one of them".into(),
             Arity { .. } => "see `regusc world --env ant --task antU` for an example".into(),
             BadNumber(_) => "coordinates and sizes are decimals in metres; fuel and seed are whole numbers".into(),
@@ -205,6 +208,9 @@ impl World {
         let _ = writeln!(s, "start {} {}", num(self.start.0), num(self.start.1));
         let _ = writeln!(s, "goal {} {}", num(self.goal.0), num(self.goal.1));
         let _ = writeln!(s, "heading {}", self.heading.name());
+        if let Some(f) = self.front {
+            let _ = writeln!(s, "front {}", num(f));
+        }
         let _ = writeln!(s, "side {}", num(self.side));
         let _ = writeln!(s, "probe {} {}", num(self.probe.0), num(self.probe.1));
         if let Some(f) = self.fuel {
@@ -231,6 +237,7 @@ impl World {
         let mut start: Option<((f64, f64), Word<'_>)> = None;
         let mut goal: Option<(f64, f64)> = None;
         let mut heading: Option<Heading> = None;
+        let mut front: Option<f64> = None;
         let mut side: Option<f64> = None;
         let mut probe: Option<(f64, f64)> = None;
         let mut fuel: Option<u64> = None;
@@ -367,6 +374,18 @@ impl World {
                         err(args[0], WorldErrorKind::BadHeading(args[0].text.into()))
                     })?);
                 }
+                "front" => {
+                    arity(1, "front", "one threshold")?;
+                    once(front.is_some(), "front")?;
+                    let x = coord(args[0])?;
+                    if x < 0.0 {
+                        return Err(err(
+                            args[0],
+                            WorldErrorKind::Misplaced(format!("a front threshold of {x} m")),
+                        ));
+                    }
+                    front = Some(x);
+                }
                 "side" => {
                     arity(1, "side", "one threshold")?;
                     once(side.is_some(), "side")?;
@@ -451,6 +470,7 @@ impl World {
             start,
             goal,
             heading: heading.unwrap_or(Heading::PosX),
+            front,
             side: side.unwrap_or(DEFAULT_SIDE),
             probe: probe.unwrap_or(DEFAULT_PROBE),
             fuel,
