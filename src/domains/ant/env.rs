@@ -54,14 +54,10 @@ impl Env for ant::Ant {
         // The maze after every move (turns are drawn with the move that follows them), and the
         // start.
         let frames = self.frames();
-        let mut out = Vec::new();
-        for (k, f) in frames.iter().enumerate() {
-            let last = k + 1 == frames.len();
-            if k == 0 || last || frames.get(k + 1).is_some_and(|n| n.moves != f.moves) {
-                out.push(ant::render::ascii(self, &frames[..=k]));
-            }
-        }
-        out
+        let at: Vec<usize> = (0..frames.len())
+            .filter(|&k| k == 0 || k + 1 == frames.len() || frames[k + 1].moves != frames[k].moves)
+            .collect();
+        ant::render::ascii_at(self, frames, &at)
     }
     fn svg(&self, animate: bool) -> String {
         ant::render::svg(self, self.frames(), animate)

@@ -10,42 +10,97 @@ use std::fmt::Write as _;
 const COL_M: f64 = 0.5;
 const ROW_M: f64 = 1.0;
 
+/// The character grid of a maze: its size, and where a point falls.
+struct Grid {
+    x0: f64,
+    y1: f64,
+    cols: usize,
+    rows: usize,
+}
+
+impl Grid {
+    fn of(ant: &Ant) -> Grid {
+        let b = ant.maze().bounds();
+        Grid {
+            x0: b.x0,
+            y1: b.y1,
+            cols: (((b.x1 - b.x0) / COL_M).ceil() as usize).clamp(1, 400),
+            rows: (((b.y1 - b.y0) / ROW_M).ceil() as usize).clamp(1, 400),
+        }
+    }
+
+    fn cell(&self, x: f64, y: f64) -> Option<(usize, usize)> {
+        let c = ((x - self.x0) / COL_M).floor();
+        let r = ((self.y1 - y) / ROW_M).floor();
+        (c >= 0.0 && r >= 0.0 && (c as usize) < self.cols && (r as usize) < self.rows)
+            .then_some((r as usize, c as usize))
+    }
+
+    /// The walls (`#`) and the free space (`.`).
+    fn base(&self, ant: &Ant) -> Vec<Vec<char>> {
+        let mut grid = vec![vec!['.'; self.cols]; self.rows];
+        for w in &ant.maze().walls {
+            // Only the cells whose centre the wall covers.
+            let c0 = (((w.x0 - self.x0) / COL_M - 0.5).ceil().max(0.0)) as usize;
+            let c1 = (((w.x1 - self.x0) / COL_M - 0.5).floor()).min(self.cols as f64 - 1.0);
+            let r0 = (((self.y1 - w.y1) / ROW_M - 0.5).ceil().max(0.0)) as usize;
+            let r1 = (((self.y1 - w.y0) / ROW_M - 0.5).floor()).min(self.rows as f64 - 1.0);
+            if c1 < 0.0 || r1 < 0.0 {
+                continue;
+            }
+            for row in grid.iter_mut().take(r1 as usize + 1).skip(r0) {
+                for ch in row.iter_mut().take(c1 as usize + 1).skip(c0) {
+                    *ch = '#';
+                }
+            }
+        }
+        grid
+    }
+}
+
 /// The maze as text after `frames` (the last is the current state): `#` walls, `*` where the
 /// robot has been, `G` the goal, the robot as an arrow of its heading; below, the moves, the
 /// position and the predicates.
 pub fn ascii(ant: &Ant, frames: &[Frame]) -> String {
-    let b = ant.maze().bounds();
-    let cols = (((b.x1 - b.x0) / COL_M).ceil() as usize).clamp(1, 400);
-    let rows = (((b.y1 - b.y0) / ROW_M).ceil() as usize).clamp(1, 400);
-    let cell = |x: f64, y: f64| -> Option<(usize, usize)> {
-        let c = ((x - b.x0) / COL_M).floor();
-        let r = ((b.y1 - y) / ROW_M).floor();
-        (c >= 0.0 && r >= 0.0 && (c as usize) < cols && (r as usize) < rows)
-            .then_some((r as usize, c as usize))
-    };
-    let mut grid = vec![vec![' '; cols]; rows];
-    for (r, row) in grid.iter_mut().enumerate() {
-        for (c, ch) in row.iter_mut().enumerate() {
-            let x = b.x0 + (c as f64 + 0.5) * COL_M;
-            let y = b.y1 - (r as f64 + 0.5) * ROW_M;
-            *ch = if ant.maze().walls.iter().any(|w| w.contains(x, y)) {
-                '#'
-            } else {
-                '.'
-            };
-        }
-    }
+    let g = Grid::of(ant);
+    let mut grid = g.base(ant);
     for f in frames {
-        if let Some((r, c)) = cell(f.x, f.y) {
+        if let Some((r, c)) = g.cell(f.x, f.y) {
             grid[r][c] = '*';
         }
     }
-    let g = ant.goal();
-    if let Some((r, c)) = cell(g.0, g.1) {
+    let now = frames.last().copied().unwrap_or_else(|| ant.frame());
+    picture(ant, &g, &grid, now)
+}
+
+/// One picture per entry of `at` (indices into `frames`, increasing): the maze after that frame.
+/// The grid is drawn once and the trail added as the frames go.
+pub fn ascii_at(ant: &Ant, frames: &[Frame], at: &[usize]) -> Vec<String> {
+    let g = Grid::of(ant);
+    let mut grid = g.base(ant);
+    let mut out = Vec::with_capacity(at.len());
+    let mut next = 0;
+    for &k in at {
+        for f in frames.iter().take(k + 1).skip(next) {
+            if let Some((r, c)) = g.cell(f.x, f.y) {
+                grid[r][c] = '*';
+            }
+        }
+        next = next.max(k + 1);
+        if let Some(&now) = frames.get(k) {
+            out.push(picture(ant, &g, &grid, now));
+        }
+    }
+    out
+}
+
+fn picture(ant: &Ant, g: &Grid, grid: &[Vec<char>], now: Frame) -> String {
+    let mut grid = grid.to_vec();
+    let goal = ant.goal();
+    if let Some((r, c)) = g.cell(goal.0, goal.1) {
         grid[r][c] = 'G';
     }
-    let now = frames.last().copied().unwrap_or_else(|| ant.frame());
-    if let Some((r, c)) = cell(now.x, now.y) {
+    if let Some((r, c)) = g.cell(now.x, now.y) {
         grid[r][c] = match now.heading {
             Heading::PosX => '>',
             Heading::PosY => '^',

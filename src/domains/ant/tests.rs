@@ -407,6 +407,21 @@ fn pictures_show_the_maze_and_the_run() {
     let text = render::ascii(&a, f);
     assert!(text.contains('#') && text.contains('*') && text.contains('G'));
     assert!(text.contains("goal true"), "{text}");
+    // Drawn incrementally, the pictures are those drawn from scratch.
+    let at = [0, f.len() / 2, f.len() - 1];
+    let pictures = render::ascii_at(&a, f, &at);
+    assert_eq!(pictures.len(), 3);
+    for (k, p) in at.iter().zip(&pictures) {
+        assert_eq!(*p, render::ascii(&a, &f[..=*k]));
+    }
+    // The U maze: 23 columns of half a metre, 22 rows of a metre, and the walls' cells.
+    let rows: Vec<&str> = text.lines().take(22).collect();
+    assert!(rows.iter().all(|r| r.chars().count() == 23), "{text}");
+    assert!(
+        rows[0].chars().all(|c| c == '#'),
+        "the top wall: {}",
+        rows[0]
+    );
     let svg = render::svg(&a, f, true);
     assert!(svg.contains("<polyline") && svg.contains("animateTransform"));
     let still = render::svg(&a, f, false);
