@@ -13,7 +13,40 @@ use regusc::domain::{Domain, Termination};
 use regusc::domains::ant::{sim, Ant, Heading, Task};
 use regusc::eval::{self, Limits};
 use regusc::session::Session;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
+
+/// Counts the allocations of this process (to report allocations per move).
+struct Counting;
+
+static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+
+unsafe impl std::alloc::GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: forwarded to the system allocator with the caller's layout.
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        // SAFETY: `ptr` was allocated by `alloc` above with this layout.
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations per move: `n` moves of `p` on `task` (episodes from seed 0), reset included.
+fn allocations_per_move(p: &regusc::ir::Program, task: Task) -> f64 {
+    let mut a = Ant::new(task);
+    let mut moves = 0u64;
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    for seed in 0..20 {
+        a.reset_seed(seed);
+        moves += eval::run(p, &mut a, Limits::default()).steps;
+    }
+    (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / moves.max(1) as f64
+}
 
 fn compile(path: &str) -> regusc::ir::Program {
     let mut s = Session::with_env("ant");
@@ -83,15 +116,16 @@ fn main() {
     let no_synth = std::env::args().any(|a| a == "--no-synth");
     let files = library();
     println!("## Throughput (release, one thread)\n");
-    println!("| maze | robot steps/s | episode moves/s (`antS.regus`) |");
-    println!("|---|---:|---:|");
+    println!("| maze | robot steps/s | episode moves/s (`antS.regus`) | allocations per move (20 episodes, resets included) |");
+    println!("|---|---:|---:|---:|");
     let s_prog = compile("programs/ant/antS.regus");
     for task in Task::ALL {
         println!(
-            "| {} | {:.0} | {:.0} |",
+            "| {} | {:.0} | {:.0} | {:.3} |",
             task.name(),
             robot_steps_per_second(task),
-            episode_moves_per_second(&s_prog, task)
+            episode_moves_per_second(&s_prog, task),
+            allocations_per_move(&s_prog, task)
         );
     }
     println!("\n## Success on seeds 0..1000 (front threshold 1.2, fuel 800)\n");

@@ -1,18 +1,26 @@
 //! The planar robot on rapier2d: a disk of the ant's radius in a maze of fixed wall boxes.
 //!
 //! The walls are fixed cuboid colliders of a rapier2d world that is built once per maze and
-//! shared (read-only) by every episode in it. The robot is rapier's kinematic character
-//! controller with a ball of radius 0.75: each `move()` is one control step of
-//! [`CONTROL_DT`] seconds in which the robot is commanded a velocity towards its abstract heading;
-//! the controller sweeps the ball along the commanded displacement against the walls (shape casts)
-//! and slides it along what it hits, so it never passes through a wall. There is no gravity and no
-//! rotation: the disk's pose is its centre.
+//! shared (read-only) by every episode in it. The robot is a kinematic ball of radius 0.75: each
+//! `move()` is one control step of [`CONTROL_DT`] seconds in which the robot is commanded a
+//! velocity towards its abstract heading; the commanded displacement is swept against the walls
+//! with rapier's shape casts (`QueryPipeline::cast_shape`), and what remains of it after a hit
+//! loses its part into the wall and goes on along it ("collide and slide", at most four hits a
+//! step), so the robot never passes through a wall, keeps a gap of [`SKIN`] to it and slides at
+//! full tangential speed. There is no gravity and no rotation: the disk's pose is its centre. A
+//! step allocates nothing.
 //!
-//! Why a kinematic controller and not a dynamic body: the synthesizer pauses runs and resumes
-//! copies of them (`synth::exec` checkpoints), so a state must be copied exactly and cheaply. A
-//! dynamic body lives in rapier's solver state, which 0.36 cannot clone (`PhysicsPipeline` is not
-//! `Clone`); the controller's state is the robot's position alone, and its collision resolution
-//! is still rapier's.
+//! Why a kinematic ball and not a dynamic body: the synthesizer pauses runs and resumes copies of
+//! them (`synth::exec` checkpoints), so a state must be copied exactly and cheaply. A dynamic body
+//! lives in rapier's solver state, which 0.36 cannot clone (`PhysicsPipeline` is not `Clone`); the
+//! kinematic robot's state is its position alone. (rapier's own kinematic character controller
+//! does the same sweep, but it measures slopes against a gravity axis, which a top-down maze has
+//! not, and its ground detection allocates contact manifolds whenever the ball touches a wall.)
+//!
+//! The speed, 0.1 m per move, is calibrated in `bench/ant.md`: the artifact's primitives' speed is
+//! unknown (their weights are not in the artifact), and at this speed the π maze, the one maze for
+//! which the artifact's evaluation raised the fuel, is the one whose paths take most of the 800
+//! moves.
 //!
 //! The motion is noisy, seeded per episode, so that runs are stochastic as the artifact's learned
 //! primitives are (their statistics are unknown: the weights are not in the artifact). Per move:
@@ -28,7 +36,7 @@
 use super::maze::{Heading, Rect, ANT_RADIUS};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rapier2d::control::KinematicCharacterController;
+use rapier2d::parry::query::ShapeCastOptions;
 use rapier2d::prelude::*;
 use std::sync::Arc;
 
@@ -47,11 +55,18 @@ pub const DRIFT_RHO: f64 = 0.99;
 /// The sideways jitter's deviation, as a fraction of the step.
 pub const LATERAL_SD: f64 = 0.1;
 
+/// The gap a sweep keeps between the robot and a wall [m].
+pub const SKIN: f32 = 0.005;
+/// After a hit, what remains of a step is nudged this far away from the wall, so that the next
+/// cast sees the robot leave it and does not stop it at once.
+const NUDGE: f32 = 1e-4;
+/// Hits a step may slide along (a corner takes two).
+const MAX_HITS: usize = 4;
+
 /// The walls of one maze as a rapier2d world (fixed colliders only), ready for shape casts.
 pub struct Scene {
     walls: Vec<Rect>,
     world: PhysicsWorld,
-    controller: KinematicCharacterController,
     ball: Ball,
 }
 
@@ -77,21 +92,9 @@ impl Scene {
         }
         // One step fills the broad phase the queries read.
         world.step();
-        let controller = KinematicCharacterController {
-            // Top-down: nothing is ground, nothing to snap to or step onto, and no surface is a
-            // slope too steep to climb or too shallow to slide on (the controller's "up" is +y and
-            // measures signed angles in 2-D: with its defaults, a robot pushed along a wall of
-            // normal ±x would not slide). Every contact slides.
-            snap_to_ground: None,
-            autostep: None,
-            max_slope_climb_angle: 10.0,
-            min_slope_slide_angle: -10.0,
-            ..KinematicCharacterController::default()
-        };
         Scene {
             walls: walls.to_vec(),
             world,
-            controller,
             ball: Ball::new(ANT_RADIUS as f32),
         }
     }
@@ -104,19 +107,42 @@ impl Scene {
     /// sliding along them.
     pub fn sweep(&self, from: (f64, f64), delta: (f64, f64)) -> (f64, f64) {
         let queries = self.world.query_pipeline();
-        let pose = Pose::from_translation(Vector::new(from.0 as f32, from.1 as f32));
-        let mv = self.controller.move_shape(
-            CONTROL_DT as f32,
-            &queries,
-            &self.ball,
-            &pose,
-            Vector::new(delta.0 as f32, delta.1 as f32),
-            |_| {},
-        );
-        (
-            from.0 + f64::from(mv.translation.x),
-            from.1 + f64::from(mv.translation.y),
-        )
+        let options = ShapeCastOptions {
+            max_time_of_impact: 1.0,
+            target_distance: SKIN,
+            stop_at_penetration: false,
+            compute_impact_geometry_on_penetration: true,
+        };
+        let mut pos = Vector::new(from.0 as f32, from.1 as f32);
+        let mut rest = Vector::new(delta.0 as f32, delta.1 as f32);
+        for _ in 0..MAX_HITS {
+            if rest.length_squared() < 1e-14 {
+                break;
+            }
+            let at = Pose::from_translation(pos);
+            match queries.cast_shape(&at, rest, &self.ball, options) {
+                None => {
+                    pos += rest;
+                    rest = Vector::ZERO;
+                    break;
+                }
+                Some((_, hit)) => {
+                    let t = hit.time_of_impact.clamp(0.0, 1.0);
+                    pos += rest * t;
+                    rest *= 1.0 - t;
+                    // The wall's outward normal at the contact: drop the part of the step into
+                    // the wall, keep the part along it.
+                    let n = hit.normal1;
+                    let into = rest.dot(n);
+                    if into < 0.0 {
+                        rest -= n * into;
+                    }
+                    rest += n * NUDGE;
+                }
+            }
+        }
+        let _ = rest;
+        (f64::from(pos.x), f64::from(pos.y))
     }
 }
 
