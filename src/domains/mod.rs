@@ -8,6 +8,7 @@
 
 use crate::domain::DomainInfo;
 
+pub mod ant;
 pub mod fetch;
 pub mod geom;
 pub mod highway;
@@ -15,11 +16,12 @@ pub mod karel;
 pub mod minigrid;
 
 /// Every domain this build knows, in the order `--help` and diagnostics list them.
-pub static ALL: [&DomainInfo; 4] = [
+pub static ALL: [&DomainInfo; 5] = [
     &karel::KAREL,
     &minigrid::MINIGRID,
     &highway::HIGHWAY,
     &fetch::FETCH,
+    &ant::ANT,
 ];
 
 /// Runs `$body` with the type alias `$D` bound to the domain named `$name` (a `&str`), as
@@ -42,6 +44,10 @@ macro_rules! with_env {
             }
             "fetch" => {
                 type $D = $crate::domains::fetch::Fetch;
+                Some($body)
+            }
+            "ant" => {
+                type $D = $crate::domains::ant::Ant;
                 Some($body)
             }
             _ => None,
