@@ -1003,3 +1003,92 @@ fn highway_worlds_pictures_and_diagnostics_through_the_binary() {
         "{err}"
     );
 }
+
+/// Fetch through the binary: a seed's world file runs as the seed does (the slip's stream is in
+/// the file), the terminal summary and the animated SVG show the episode, a bad world file is a
+/// diagnostic.
+#[test]
+fn fetch_worlds_pictures_and_diagnostics_through_the_binary() {
+    use crate::support::{regusc, scratch, write};
+    let dir = scratch("cli", "fetch");
+    let world = regusc(&[
+        "world",
+        "--env",
+        "fetch",
+        "--task",
+        "pickAndPlace",
+        "--seed",
+        "7",
+    ]);
+    assert!(world.status.success());
+    let text = String::from_utf8(world.stdout).expect("utf-8");
+    assert!(
+        text.contains("\nblock ") && text.contains("\ngoal ") && text.contains("seed 7"),
+        "{text}"
+    );
+    let w = write(&dir, "s7.world", &text);
+    let prog = "programs/fetch/artifact/pickAndPlace.regus";
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = regusc(args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).expect("json")
+    };
+    let by_seed = json(&[
+        "run",
+        prog,
+        "--env",
+        "fetch",
+        "--task",
+        "pickAndPlace",
+        "--seed",
+        "7",
+        "--format",
+        "json",
+    ]);
+    let by_world = json(&[
+        "run", prog, "--env", "fetch", "--world", &w, "--format", "json",
+    ]);
+    assert_eq!(by_seed["reward"], by_world["reward"]);
+    assert_eq!(by_seed["steps"], by_world["steps"]);
+    let render = regusc(&["run", prog, "--env", "fetch", "--seed", "7", "--render"]);
+    let shown = String::from_utf8(render.stdout).expect("utf-8");
+    assert!(
+        shown.contains("closeGripper") && shown.contains("fingers"),
+        "{shown}"
+    );
+    let svg = dir.join("fetch.svg");
+    let svg_arg = svg.display().to_string();
+    let out = regusc(&[
+        "run",
+        "programs/fetch/artifact/hook.regus",
+        "--env",
+        "fetch",
+        "--task",
+        "hook",
+        "--seed",
+        "2",
+        "--svg",
+        &svg_arg,
+        "--animate",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(&svg).expect("svg");
+    // Top and side views of the hook, the block and the pads (two from above, one from the side).
+    assert_eq!(svg.matches(r#"type="translate""#).count(), 7, "{svg}");
+    let bad = write(&dir, "bad.world", "block 1.3 0.7 0.41\ngoal 1.3 0.7 0.5\n");
+    let out = regusc(&["run", prog, "--env", "fetch", "--world", &bad]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("E0413") && err.contains("inside the table"),
+        "{err}"
+    );
+}

@@ -246,3 +246,39 @@ fn every_ant_program_on_200_seeds_of_every_maze() {
     }
     insta::assert_snapshot!(table);
 }
+
+/// The Fetch programs (the artifact's pick-and-place, and its hook program calling its
+/// `pick_up_hook`), each on seeds 0..300 of its two tasks: with and without the slip, and without
+/// and with the bumps. Each header states these figures; `bench/fetch.md` sets them beside
+/// MuJoCo's.
+#[test]
+fn every_fetch_program_on_300_seeds_of_its_tasks() {
+    use regusc::domains::fetch::{Fetch, Task};
+    let files = programs("programs/fetch/artifact");
+    assert_eq!(files.len(), 2, "{files:?}");
+    let mut table = String::from(
+        "program                          task                 mean     std      success  terminated by\n",
+    );
+    for f in &files {
+        let src = std::fs::read_to_string(f).expect("utf-8");
+        let tasks = if file_name(f).starts_with("hook") {
+            [Task::Hook, Task::HookBumps]
+        } else {
+            [Task::PickAndPlace, Task::PickAndPlaceNoSlip]
+        };
+        for task in tasks {
+            let row = evaluate(f, "fetch", 0..300, || Fetch::new(task));
+            assert_claim(&src, &row, &format!("seeds 0..300 of {}", task.name()));
+            table.push_str(&format!(
+                "{:<32} {:<20} {:>7.4}  {:>7.4}  {:>6.1}%  {}\n",
+                row.name,
+                task.name(),
+                row.mean,
+                row.std,
+                row.success * 100.0,
+                row.terminations
+            ));
+        }
+    }
+    insta::assert_snapshot!(table);
+}

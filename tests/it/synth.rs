@@ -783,3 +783,50 @@ fn the_synthesizers_runs_agree_with_the_interpreter_on_ant() {
         "{ends:?}"
     );
 }
+
+/// The same agreement on Fetch, where the synthesizer copies physics mid-run: the artifact's
+/// pick-and-place, a search's partial program (it drops what it holds), and a loop without a skill
+/// (the stall guard), on 12 seeds with and without the slip.
+#[test]
+fn the_synthesizers_runs_agree_with_the_interpreter_on_fetch() {
+    use regusc::domains::fetch::{Fetch, Task as FTask, FETCH};
+    let sources = [
+        (
+            "artifact",
+            std::fs::read_to_string(
+                crate::support::root().join("programs/fetch/artifact/pickAndPlace.regus"),
+            )
+            .expect("readable"),
+        ),
+        (
+            "partial",
+            "import fetch;\nwhile (not atGoal(block)) {\n    if (belowGripper(block)) {\n        moveDown(block);\n    } else {\n        moveAbove(block);\n    }\n    if (inGripper(block)) {\n        closeGripper();\n        moveToGoal(block);\n        openGripper();\n    }\n    idle();\n}\n".to_string(),
+        ),
+        (
+            "stalls",
+            "import fetch;\nwhile (true) {\n    if (grasped(block)) {\n        idle();\n    }\n}\n".to_string(),
+        ),
+    ];
+    let mut ends = std::collections::BTreeSet::new();
+    for (name, src) in &sources {
+        let mut s = Session::with_env("fetch");
+        let id = s.add_source(*name, src.as_str());
+        let p = s.compile(id).program.expect("compiles");
+        let vocab = Vocabulary::new(&p.declarations, &FETCH);
+        let sk = synth::sketch_from_ir(&p, &vocab).expect("in the synthesizer's language");
+        let table = vocab.table();
+        for task in [FTask::PickAndPlace, FTask::PickAndPlaceNoSlip] {
+            for seed in 0..6 {
+                let mut d = Fetch::new(task);
+                d.reset_seed(seed);
+                let t =
+                    exec_agrees_with_eval(&p, &sk, &table, d, &format!("{name} {task:?} {seed}"));
+                ends.insert(t.as_str());
+            }
+        }
+    }
+    assert!(
+        ends.contains("goal") && ends.contains("fuel") && ends.contains("limit"),
+        "{ends:?}"
+    );
+}

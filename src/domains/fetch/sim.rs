@@ -448,29 +448,6 @@ impl Scene {
     pub fn steps(&self) -> u64 {
         self.steps
     }
-
-    /// The block's touching contacts: the other body's position and the deepest distance.
-    #[cfg(test)]
-    pub fn block_contacts(&self) -> Vec<(V3, f64)> {
-        let mut out = Vec::new();
-        for c in self.phys.bodies[self.block].colliders() {
-            for pair in self.phys.narrow_phase.contact_pairs_with(*c) {
-                if let Some((_, contact)) = pair.find_deepest_contact() {
-                    let other = if pair.collider1 == *c {
-                        pair.collider2
-                    } else {
-                        pair.collider1
-                    };
-                    let parent = self.phys.colliders[other].parent().unwrap();
-                    out.push((
-                        from(self.phys.bodies[parent].translation()),
-                        contact.dist as f64,
-                    ));
-                }
-            }
-        }
-        out
-    }
 }
 
 /// `p` moved into the palm's reach.
@@ -536,7 +513,6 @@ mod tests {
             s.step([0.0, 0.0, 0.0, -1.0]);
         }
         let closed = s.finger(0);
-        eprintln!("closed on block q {closed} {}", s.finger(1));
         assert!(
             closed < 0.027 && closed > 0.015,
             "closed on the block: {closed}"
@@ -546,14 +522,19 @@ mod tests {
             let a = toward(&s, goal, -1.0);
             s.step(a);
         }
+        // Carried in the grasp: the block stays between the pads.
         let held = s.block() - s.grip();
-        eprintln!("held offset {held:?}");
+        assert!(
+            held.x.abs() < 0.01 && held.y.abs() < 0.005,
+            "held at {held:?}"
+        );
         assert!((s.block() - goal).norm() < 0.04, "block {:?}", s.block());
-        for _ in 0..10 {
+        // Opened, the block falls back onto the table and comes to rest there.
+        for _ in 0..25 {
             s.step([0.0, 0.0, 0.0, 1.0]);
         }
         assert!(
-            s.block().z < TABLE_TOP + BLOCK_HALF + 0.005,
+            s.block().z < TABLE_TOP + BLOCK_HALF + 0.003 && s.grip().z > 0.55,
             "dropped: {:?}",
             s.block()
         );

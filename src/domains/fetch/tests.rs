@@ -214,28 +214,3 @@ fn bad_world_files_are_diagnostics() {
             .expect("parses");
     assert_eq!(resolve_task(&w, &spans, None).expect("a task"), Task::Hook);
 }
-
-#[test]
-#[ignore]
-fn debug_seed() {
-    let seed: u64 = std::env::var("SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(21);
-    let mut f = Fetch::new(Task::PickAndPlaceNoSlip);
-    f.reset_seed(seed);
-    for k in 0..12 {
-        let s = if k < 4 { MOVE_ABOVE } else { MOVE_DOWN };
-        f.skill(s, &[BLOCK]);
-        let p = f.scene().pads();
-        eprintln!("  contacts {:.4?}", f.scene().block_contacts());
-        eprintln!(
-            "{k} grip {:.4?} pads {:.4?} {:.4?} block {:.4?} rot {:.3?}",
-            f.scene().grip(),
-            p[0],
-            p[1],
-            f.scene().block(),
-            f.scene().block_rotation()
-        );
-    }
-}
