@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
 pub struct WorldArgs {
-    /// The environment (`karel` or `minigrid`).
+    /// The environment (`karel`, `minigrid`, `highway`, `fetch` or `ant`).
     #[arg(long, default_value = "karel")]
     pub env: String,
     /// The task whose generator draws the state.
