@@ -174,7 +174,6 @@ pub struct Fetch {
     task: Task,
     world: World,
     scene: Scene,
-    slip: f64,
     rng: ChaCha8Rng,
     fuel: u64,
     skills: u64,
@@ -186,7 +185,6 @@ pub struct Fetch {
     /// Loop iterations since the last skill.
     idle_iterations: u64,
     frames: Option<Vec<Frame>>,
-    bumps: Vec<(V3, V3)>,
 }
 
 /// Loop iterations without a skill after which a run stops (`limit`): only a skill changes the
@@ -199,7 +197,6 @@ impl Fetch {
         let scene = Scene::new(&world.layout());
         let mut f = Fetch {
             task,
-            slip: task.slip(),
             rng: ChaCha8Rng::seed_from_u64(0),
             fuel: tasks::FUEL,
             skills: 0,
@@ -208,11 +205,11 @@ impl Fetch {
             slips: 0,
             idle_iterations: 0,
             frames: None,
-            bumps: world.bumps.clone(),
             world,
             scene,
         };
-        f.reset_seed(0);
+        // The fields are seed 0's initial state; only the reward level is left to compute.
+        f.reward = f.level();
         f
     }
 
@@ -228,19 +225,13 @@ impl Fetch {
         &self.world
     }
 
-    /// The slip probability (the task's; `with_slip` changes it).
-    pub fn with_slip(mut self, p: f64) -> Fetch {
-        self.slip = p.clamp(0.0, 1.0);
-        self
-    }
-
     /// How many steps the slip opened the gripper in this episode.
     pub fn slips(&self) -> u64 {
         self.slips
     }
 
     pub fn bumps(&self) -> &[(V3, V3)] {
-        &self.bumps
+        &self.world.bumps
     }
 
     pub fn set_recording(&mut self, on: bool) {
@@ -446,7 +437,6 @@ impl Domain for Fetch {
     fn reset_state(&mut self, state: &World) {
         self.scene = Scene::new(&state.layout());
         self.world = state.clone();
-        self.bumps = state.bumps.clone();
         self.rng = ChaCha8Rng::seed_from_u64(state.seed);
         self.fuel = state.fuel.unwrap_or(tasks::FUEL);
         self.skills = 0;
@@ -474,7 +464,8 @@ impl Domain for Fetch {
         self.idle_iterations = 0;
         let mut slipped = false;
         if let Some(mut a) = self.action(skill, o) {
-            if self.slip > 0.0 && self.block_grasped() && self.rng.random::<f64>() < self.slip {
+            let slip = self.task.slip();
+            if slip > 0.0 && self.block_grasped() && self.rng.random::<f64>() < slip {
                 a[3] = 1.0;
                 slipped = true;
                 self.slips += 1;

@@ -2,21 +2,8 @@ use super::*;
 use crate::domain::Domain;
 use crate::session::Session;
 
-/// The artifact's pick-and-place program (`Fetch_Script/pick.txt`).
-pub(crate) const PICK: &str = "import fetch;
-while (not atGoal(block)) {
-    if (belowGripper(block)) {
-        if (gripperOpen()) {
-            if (inGripper(block)) { closeGripper(); } else { moveDown(block); }
-        } else {
-            if (inGripper(block)) { moveToGoal(block); } else { openGripper(); }
-        }
-    } else {
-        moveAbove(block);
-    }
-    idle();
-}
-";
+/// The artifact's pick-and-place program (`Fetch_Script/pick.txt`), as the library has it.
+pub(crate) const PICK: &str = include_str!("../../../programs/fetch/artifact/pickAndPlace.regus");
 
 fn compile(src: &str) -> crate::ir::Program {
     let mut s = Session::with_env("fetch");
