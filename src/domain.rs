@@ -159,6 +159,10 @@ pub trait Domain {
     /// Stop runs (as `goal`) once the reward reaches `goal` instead of the task's goal: the
     /// synthesizer's sub-goals. Kept across resets. Domains without sub-goals may ignore it.
     fn set_goal(&mut self, _goal: f64) {}
+    /// Stop runs (as `fuel`) after `skills` skills, if that comes before the task's own fuel;
+    /// `None`: the task's fuel. The synthesizer's horizon curriculum (highway: 10, then 20, then
+    /// the full 30). Kept across resets. Domains without one may ignore it.
+    fn set_horizon(&mut self, _skills: Option<u64>) {}
     /// Where the agent is, as a number that changes when it moves (Karel: the hero's cell). The
     /// synthesizer uses it to tell whether a loop body has made progress; a domain without a notion
     /// of position may keep the default.

@@ -113,6 +113,24 @@ pub struct SynthArgs {
     /// true for doorKey).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub keep_loop_exits: Option<bool>,
+    /// Maximizing (highway): run the best complete programs of the search on this many selection
+    /// seeds (200000, 200001, ...) and keep the best there, instead of the best on the search
+    /// seeds (default 200 for highway; 0: the artifact's way).
+    #[arg(long, value_name = "N")]
+    pub select: Option<u64>,
+    /// Maximizing: how many of the search's best complete programs `--select` compares
+    /// (default 32 for highway).
+    #[arg(long, value_name = "N")]
+    pub elite: Option<usize>,
+    /// ACTION-LAZYBRANCH may also put a branch before the run of `if`s that precedes the call,
+    /// up to the enclosing loop body: the artifact's case 1 (default false; true for highway).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub branch_before_ifs: Option<bool>,
+    /// The horizon curriculum: comma-separated skill counts the search drives first, each
+    /// program surviving that long on every search seed before the next (default for highway:
+    /// the artifact's 10,20 before its fuel of 30; `--horizons ""` for none).
+    #[arg(long, value_name = "N,N,...", value_parser = parse_horizons)]
+    pub horizons: Option<Horizons>,
     /// Run every candidate from the start, as the artifact does, instead of going on from where
     /// its parent's runs paused (the same programs, more environment steps; for measurements).
     #[arg(long)]
@@ -271,6 +289,12 @@ where
         params.lambda = l;
     }
     params.resume = !a.no_resume;
+    if let Some(on) = a.branch_before_ifs {
+        params.branch_before_ifs = on;
+    }
+    if let Some(n) = a.elite {
+        params.elite = n;
+    }
     if let Some(on) = a.close_exiting_loops {
         params.close_exiting_loops = on;
     }
@@ -328,6 +352,12 @@ where
         widen: a.widen,
         max_env_steps: a.max_env_steps.or(defaults.max_env_steps),
         loop_true: defaults.loop_true,
+        select: a.select.unwrap_or(defaults.select),
+        select_start: defaults.select_start,
+        horizons: a
+            .horizons
+            .clone()
+            .map_or_else(|| defaults.horizons.clone(), |h| h.0),
     };
     let make = |seed: u64| D::synth_start(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
@@ -417,6 +447,14 @@ where
                 "search_seeds": result.search_seeds,
                 "check_seeds": result.check_seeds,
                 "search_reward": result.search_reward,
+                "selection": result.selection.as_ref().map(|s| json!({
+                    "seeds": format!("{}..{}", s.seeds.start, s.seeds.end),
+                    "counted": s.counted,
+                    "candidates": s.candidates,
+                    "rank": s.rank,
+                    "mean_reward": s.mean_reward,
+                    "first_mean_reward": s.first_mean_reward,
+                })),
                 "holdout": result.validation.as_ref().map(|v| json!({
                     "seeds": format!("{}..{}", v.seeds.start, v.seeds.end),
                     "counted": v.counted,
@@ -490,10 +528,25 @@ fn program_text(a: &SynthArgs, task: &str, r: &Synthesis, maximize: bool) -> Str
     };
     match (&r.source, &r.validation) {
         (Some(_), Some(v)) if maximize => {
-            header.push(format!(
-                "// The best mean reward found on the search seeds {seeds}: {:.3}{stopped}.",
-                r.search_reward
-            ));
+            match &r.selection {
+                None => header.push(format!(
+                    "// The best mean reward found on the search seeds {seeds}: {:.3}{stopped}.",
+                    r.search_reward
+                )),
+                Some(s) => {
+                    header.push(format!(
+                        "// Mean reward {:.3} on the search seeds {seeds}{stopped}: the {} of the {} best there,",
+                        r.search_reward,
+                        ordinal(s.rank + 1),
+                        s.candidates
+                    ));
+                    header.push(format!(
+                        "// chosen by its mean reward on the selection seeds {}..{}: {:.3} (the best on the search seeds: {:.3})."
+                        ,
+                        s.seeds.start, s.seeds.end, s.mean_reward, s.first_mean_reward
+                    ));
+                }
+            }
             header.push(format!(
                 "// Held-out seeds {}..{}: mean reward {:.3}, no crash (nor other failure) on {:.1}%.",
                 v.seeds.start,
@@ -553,6 +606,37 @@ fn program_text(a: &SynthArgs, task: &str, r: &Synthesis, maximize: bool) -> Str
         .unwrap_or_default();
     let text = format!("{}\n{body}", header.join("\n"));
     crate::fmt::format_source(&text).unwrap_or(text)
+}
+
+/// `--horizons`: skill counts.
+#[derive(Clone, Debug)]
+pub struct Horizons(pub Vec<u64>);
+
+/// `10,20` → [10, 20]; the empty string → none.
+fn parse_horizons(s: &str) -> Result<Horizons, String> {
+    s.split(',')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            p.parse::<u64>()
+                .ok()
+                .filter(|&n| n > 0)
+                .ok_or_else(|| format!("`{p}` is not a positive number of skills"))
+        })
+        .collect::<Result<_, _>>()
+        .map(Horizons)
+}
+
+/// 1st, 2nd, 3rd, 4th, ..., 11th, 12th, 13th, 21st, ...
+fn ordinal(n: usize) -> String {
+    let suffix = match (n % 10, n % 100) {
+        (_, 11..=13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{n}{suffix}")
 }
 
 /// Where a search log goes: a file, written a JSON line per pop.

@@ -83,6 +83,8 @@ pub struct Params {
     /// mean is the best so far (`Completion::best_program`), and never expanded. Nothing is a
     /// solution: the search runs until its budget is spent.
     pub maximize: bool,
+    /// Maximizing: how many of the best complete programs to keep for selection (see [`Elite`]).
+    pub elite: usize,
 }
 
 /// The control structures a hole may become, besides skill calls.
@@ -114,6 +116,7 @@ impl Default for Params {
             branch_before_ifs: false,
             keep_loop_exits: false,
             maximize: false,
+            elite: 0,
         }
     }
 }
@@ -163,6 +166,11 @@ pub struct Env<'a, D> {
     pub accept: Option<&'a AcceptFn<'a>>,
     /// Told of every pop of the queue (`regusc synth --search-log`).
     pub on_pop: Option<&'a PopFn<'a>>,
+    /// The horizon curriculum (`Domain::set_horizon`): stages before the goals in which runs stop
+    /// after this many skills, and a program counts once it has survived that long — no
+    /// failure, such as a crash — on every search seed (highway: 10, then 20, then the full
+    /// fuel). Empty: none.
+    pub horizons: &'a [u64],
 }
 
 impl Counters {
@@ -188,6 +196,52 @@ pub struct Completion {
     /// The best mean reward of any candidate seen, and that candidate.
     pub best: f64,
     pub best_program: Option<Vec<Stmt>>,
+    /// Maximizing: the best distinct complete programs seen, for selection on other seeds.
+    pub elite: Elite,
+}
+
+/// The `capacity` best distinct programs by mean reward on the search seeds, best first (the
+/// earlier one first on ties). Maximizing on a few stochastic seeds, the best of them there is
+/// not the best elsewhere: `synthesize` picks among these by their mean on selection seeds.
+#[derive(Clone, Debug, Default)]
+pub struct Elite {
+    pub capacity: usize,
+    pub programs: Vec<(f64, Vec<Stmt>)>,
+}
+
+impl Elite {
+    pub fn new(capacity: usize) -> Elite {
+        Elite {
+            capacity,
+            programs: Vec::new(),
+        }
+    }
+
+    /// Offer a program with its mean: kept if it is among the best and not already there (up
+    /// to its inferred conditions).
+    pub fn offer(&mut self, mean: f64, prog: &[Stmt]) {
+        if self.capacity == 0 || !mean.is_finite() {
+            return;
+        }
+        if self.programs.len() == self.capacity
+            && self.programs.last().is_some_and(|(m, _)| *m >= mean)
+        {
+            return;
+        }
+        if self.programs.iter().any(|(_, p)| prog::same_shape(p, prog)) {
+            return;
+        }
+        let at = self.programs.partition_point(|(m, _)| *m >= mean);
+        self.programs.insert(at, (mean, prog.to_vec()));
+        self.programs.truncate(self.capacity);
+    }
+
+    /// Another elite's programs offered to this one, in its order.
+    pub fn merge(&mut self, other: Elite) {
+        for (m, p) in other.programs {
+            self.offer(m, &p);
+        }
+    }
 }
 
 /// How a candidate's runs ended, one per search seed: where its children's runs may go on from.
@@ -290,12 +344,15 @@ struct Search<'e, 'a, D> {
     /// The search seeds' initial states, stopping at the current goal.
     starts: Vec<D>,
     goal: f64,
+    /// In a stage of the horizon curriculum: its horizon.
+    horizon: Option<u64>,
     params: Params,
     counters: &'e mut Counters,
     queue: BinaryHeap<Cand<D>>,
     order: u64,
     best: f64,
     best_program: Option<Vec<Stmt>>,
+    elite: Elite,
 }
 
 /// Complete `sketch` (statements with `Hole(Block)` holes). Deterministic given `rng`'s state.
@@ -312,6 +369,19 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
     } else {
         env.goals.to_vec()
     };
+    // The stages: the horizons (survival, whatever the reward), then the goals.
+    let horizons: Vec<Option<u64>> = env
+        .horizons
+        .iter()
+        .map(|&h| Some(h))
+        .chain(goals.iter().map(|_| None))
+        .collect();
+    let goals: Vec<f64> = env
+        .horizons
+        .iter()
+        .map(|_| f64::NEG_INFINITY)
+        .chain(goals)
+        .collect();
     let mut s = Search {
         env,
         base: env.starts.to_vec(),
@@ -319,14 +389,16 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
         last: goals.len() == 1,
         starts: Vec::new(),
         goal: goals[0],
+        horizon: None,
         params,
         counters,
         queue: BinaryHeap::new(),
         order: 0,
         best: f64::NEG_INFINITY,
         best_program: None,
+        elite: Elite::new(if params.maximize { params.elite } else { 0 }),
     };
-    s.set_stage(&goals, 0);
+    s.set_stage(&goals, &horizons, 0);
     let budget = if count_loops(&sketch) >= 2 {
         params.pops_multi_loop
     } else {
@@ -398,7 +470,7 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                     saved.push(queue);
                 }
                 stage += 1;
-                s.set_stage(&goals, stage);
+                s.set_stage(&goals, &horizons, stage);
                 stage_began = pops;
                 start = Some(found);
             }
@@ -407,7 +479,7 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                 // This stage found nothing in its share: back to the previous stage's queue.
                 Some(queue) if pops < budget => {
                     stage -= 1;
-                    s.set_stage(&goals, stage);
+                    s.set_stage(&goals, &horizons, stage);
                     s.queue = queue;
                     stage_began = pops;
                 }
@@ -433,8 +505,9 @@ fn count_loops(block: &[Stmt]) -> usize {
 
 impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     /// Search for `goals[stage]`: the search seeds stop there.
-    fn set_stage(&mut self, goals: &[f64], stage: usize) {
+    fn set_stage(&mut self, goals: &[f64], horizons: &[Option<u64>], stage: usize) {
         self.goal = goals[stage];
+        self.horizon = horizons[stage];
         self.last = stage + 1 == goals.len();
         self.starts = self.base.iter().map(|d| self.staged(d)).collect();
     }
@@ -442,6 +515,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     fn staged(&self, d: &D) -> D {
         let mut d = d.clone();
         d.set_goal(self.goal);
+        d.set_horizon(self.horizon);
         d
     }
 
@@ -454,6 +528,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                 self.best.max(0.0)
             },
             best_program: self.best_program,
+            elite: self.elite,
         }
     }
 
@@ -499,7 +574,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     if self.last && self.env.accept.is_some_and(|f| !f(&prog)) {
                         continue;
                     }
-                    self.note_best(&prog, mean);
+                    if self.horizon.is_none() {
+                        self.note_best(&prog, mean);
+                    }
                     return Some(prog);
                 }
                 Verdict::Queue {
@@ -538,7 +615,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                         }
                     }
                     if prog::actions(&prog) <= self.params.max_actions {
-                        if self.params.maximize {
+                        // A horizon stage's means are over fewer skills: not the task's.
+                        if self.horizon.is_some() {
+                        } else if self.params.maximize {
                             self.note_completed(&prog);
                         } else {
                             self.note_best(&prog, mean);
@@ -608,6 +687,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     }
 
     fn note_best(&mut self, prog: &[Stmt], mean: f64) {
+        self.elite.offer(mean, prog);
         if mean > self.best {
             self.best = mean;
             self.best_program = Some(prog.to_vec());
@@ -677,7 +757,12 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             if self.misplaced(&run) {
                 return Verdict::Fail;
             }
-            let maximize = self.params.maximize;
+            // A horizon stage: runs end as when maximizing (a crash is that seed's reward, and the
+            // candidate stays in the queue for its other seeds), but the stage is reached only by a
+            // program that drives to the horizon on every seed.
+            let survive = self.horizon.is_some();
+            let maximize = self.params.maximize || survive;
+            let mut survived = !matches!(run.stop, Stop::Done(t) if t != Termination::Fuel);
             let reached = match &run.stop {
                 Stop::Done(_) if maximize => true,
                 Stop::Done(Termination::Failure) => return Verdict::Fail,
@@ -698,7 +783,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             // parallel; their results are taken in seed order, so the search is the same.
             type Done<D> = (exec::Run, Option<exec::Checkpoint<D>>, Counters);
             let mut parallel: Vec<Option<Done<D>>> = Vec::new();
-            if maximize {
+            if self.params.maximize {
                 use rayon::prelude::*;
                 let prog = &prog;
                 let runs: Vec<_> = (0..n)
@@ -740,6 +825,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     _ => {}
                 }
                 // Maximizing, a seed is "below" while its run has not finished.
+                if matches!(r.stop, Stop::Done(t) if t != Termination::Fuel) {
+                    survived = false;
+                }
                 let unfinished = if maximize {
                     !matches!(r.stop, Stop::Done(_))
                 } else {
@@ -773,6 +861,8 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                 };
             }
             match below {
+                None if survive && survived => return Verdict::Success { prog, mean },
+                None if survive => return Verdict::Fail,
                 None if maximize => return Verdict::Complete { prog, mean },
                 None => return Verdict::Success { prog, mean },
                 // The goal on this seed: go on searching on one that is still below it, from the

@@ -13,7 +13,7 @@ mod tests;
 
 use crate::domain::{Domain, DomainInfo, Id};
 use crate::ir::{Args, Declarations};
-use complete::{Budget, Completion, Counters, Env, Params};
+use complete::{Budget, Completion, Counters, Elite, Env, Params};
 use exec::Table;
 use mcts::{Sk, Tree, UctValue};
 use prog::{Action, Lit, Names, Stmt};
@@ -114,6 +114,16 @@ pub struct Config {
     /// Sketches may also loop on `true` (`while (true) { ?? }`, the artifact's `WHILE(all_true)`),
     /// which runs until the fuel is spent: highway's way.
     pub loop_true: bool,
+    /// Maximizing: how many selection seeds (`select_start..select_start + select`, never a
+    /// search or held-out seed) the best complete programs of the search (`Params::elite` of
+    /// them) are run on; the one with the best mean there is the result. 0: the best on the
+    /// search seeds is the result (the artifact's way).
+    pub select: u64,
+    pub select_start: u64,
+    /// The horizon curriculum: before the task's fuel, the search drives these many skills and
+    /// a program counts once it survives that long on every search seed (highway: the
+    /// artifact's 10 and 20 before its 30). Empty: none.
+    pub horizons: Vec<u64>,
 }
 
 impl Config {
@@ -123,6 +133,10 @@ impl Config {
     }
 
     /// The seeds goals are checked on: between the search seeds, never held-out ones.
+    pub fn select_range(&self) -> std::ops::Range<u64> {
+        self.select_start..self.select_start + self.select
+    }
+
     pub fn check_seeds(&self) -> impl Iterator<Item = u64> + '_ {
         (0..self.checks as u64)
             .map(|k| self.seed + 500 + 1000 * k)
@@ -160,6 +174,9 @@ impl Default for Config {
             widen: false,
             max_env_steps: None,
             loop_true: false,
+            select: 0,
+            select_start: 200_000,
+            horizons: Vec::new(),
         }
     }
 }
@@ -247,6 +264,22 @@ pub struct Validation {
     pub first_failure: Option<u64>,
 }
 
+/// How the result of a maximizing search was chosen among its best complete programs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Selection {
+    pub seeds: std::ops::Range<u64>,
+    /// How many of `seeds` count (those that are not search seeds).
+    pub counted: usize,
+    /// How many programs were compared.
+    pub candidates: usize,
+    /// The chosen one's rank on the search seeds (0: the best there) and its mean reward on
+    /// the selection seeds.
+    pub rank: usize,
+    pub mean_reward: f64,
+    /// The mean on the selection seeds of the best program on the search seeds.
+    pub first_mean_reward: f64,
+}
+
 /// What a synthesis found and what it cost.
 #[derive(Clone, Debug)]
 pub struct Synthesis {
@@ -261,6 +294,8 @@ pub struct Synthesis {
     /// Mean reward of the program on the search seeds (the best one seen when nothing was found).
     pub search_reward: f64,
     pub validation: Option<Validation>,
+    /// Maximizing with selection seeds: how the result was chosen.
+    pub selection: Option<Selection>,
     pub rollouts: usize,
     pub rounds: usize,
     pub counters: Counters,
@@ -522,6 +557,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         check_seeds: cfg.check_seeds().collect(),
         search_reward: 0.0,
         validation: None,
+        selection: None,
         rollouts: 0,
         rounds: 0,
         counters,
@@ -590,6 +626,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             checks: &checks,
             accept: accept.as_ref().map(|f| f as &complete::AcceptFn),
             on_pop: on_pop.as_ref().map(|f| f as &complete::PopFn),
+            horizons: &cfg.horizons,
         };
         let before = result.rollouts;
         let mut report = |p: &Progress| {
@@ -599,7 +636,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
                 ..*p
             })
         };
-        let (found, best, best_program, rollouts) = search(
+        let (found, mut best, best_program, elite, rollouts) = search(
             &env,
             vocab,
             cfg,
@@ -611,7 +648,16 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             &mut report,
         );
         let found = match found {
-            None if cfg.params.maximize => best_program.clone().map(|p| (p, None)),
+            None if cfg.params.maximize => {
+                match select(&elite, cfg, &search_seeds, &names, info, validate) {
+                    Some((selection, program, mean)) => {
+                        result.selection = Some(selection);
+                        best = mean;
+                        Some((program, None))
+                    }
+                    None => best_program.clone().map(|p| (p, None)),
+                }
+            }
             f => f,
         };
         let found = found.map(|(program, sketch)| {
@@ -678,6 +724,50 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     result
 }
 
+/// Maximizing: the program of `elite` with the best mean on the selection seeds (the better
+/// one on the search seeds on ties), with how it was chosen and its mean on the search seeds.
+/// `None` without selection seeds or candidates.
+fn select(
+    elite: &Elite,
+    cfg: &Config,
+    search_seeds: &[u64],
+    names: &Names<'_>,
+    info: &DomainInfo,
+    validate: &dyn Fn(&str, std::ops::Range<u64>) -> Vec<f64>,
+) -> Option<(Selection, Vec<Stmt>, f64)> {
+    if cfg.select == 0 || elite.programs.is_empty() {
+        return None;
+    }
+    let seeds = cfg.select_range();
+    let counted = seeds.clone().filter(|s| !search_seeds.contains(s)).count();
+    let mut means = Vec::with_capacity(elite.programs.len());
+    for (_, p) in &elite.programs {
+        let mut p = p.clone();
+        prog::strip_holes(&mut p);
+        let source = render(names, &p, info, &cfg.imports, false);
+        let rewards = validate(&source, seeds.clone());
+        let total: f64 = seeds
+            .clone()
+            .zip(&rewards)
+            .filter(|(s, _)| !search_seeds.contains(s))
+            .map(|(_, r)| r)
+            .sum();
+        means.push(total / counted.max(1) as f64);
+    }
+    // The first of the best (elite is in order of the search seeds' mean).
+    let rank = (0..means.len()).fold(0, |b, i| if means[i] > means[b] { i } else { b });
+    let (train, program) = elite.programs[rank].clone();
+    let selection = Selection {
+        seeds,
+        counted,
+        candidates: means.len(),
+        rank,
+        mean_reward: means[rank],
+        first_mean_reward: means[0],
+    };
+    Some((selection, program, train))
+}
+
 /// Held-out figures of a program that reached the goal on `search_seeds`: its rewards on
 /// `cfg.holdout_range()`, leaving out the seeds that joined the search in earlier rounds.
 fn validation(rewards: Vec<f64>, cfg: &Config, search_seeds: &[u64], goal: f64) -> Validation {
@@ -723,7 +813,7 @@ fn search<D: Domain + Clone + Send + Sync>(
     stop: &Budget,
     started: Instant,
     progress: &mut dyn FnMut(&Progress),
-) -> (Option<Solved>, f64, Option<Vec<Stmt>>, usize) {
+) -> (Option<Solved>, f64, Option<Vec<Stmt>>, Elite, usize) {
     let single = match cfg.strategy {
         _ if cfg.sketch.is_some() => cfg.sketch.clone().map(|s| (s, cfg.params)),
         Strategy::EnumR | Strategy::EnumS => Some((
@@ -750,7 +840,13 @@ fn search<D: Domain + Clone + Send + Sync>(
             elapsed: started.elapsed(),
         });
         let best = if c.solution.is_some() { 1.0 } else { c.best };
-        return (c.solution.map(|p| (p, None)), best, c.best_program, 1);
+        return (
+            c.solution.map(|p| (p, None)),
+            best,
+            c.best_program,
+            c.elite,
+            1,
+        );
     }
     let params = match cfg.strategy {
         Strategy::SketEnumR => complete::Params {
@@ -790,6 +886,7 @@ fn search<D: Domain + Clone + Send + Sync>(
         0.0f64
     };
     let mut best_program = None;
+    let mut elite = Elite::new(params.elite);
     // The sketch of the last round first; where it fails, the tree search never completes it
     // again this round (it is in the cache).
     if let Some(key) = first.filter(|_| cfg.rollouts > 0) {
@@ -797,10 +894,17 @@ fn search<D: Domain + Clone + Send + Sync>(
         let c = complete::complete(rollout_program(key), env, params, rng, counters, stop);
         if let Some(s) = c.solution {
             report(progress, rollouts, 1.0, counters, started);
-            return (Some((s, Some(key.to_vec()))), 1.0, c.best_program, rollouts);
+            return (
+                Some((s, Some(key.to_vec()))),
+                1.0,
+                c.best_program,
+                c.elite,
+                rollouts,
+            );
         }
         best = c.best;
         best_program = c.best_program;
+        elite.merge(c.elite);
         cache.insert(key.to_vec(), c.best);
         report(progress, rollouts, best, counters, started);
     }
@@ -833,14 +937,16 @@ fn search<D: Domain + Clone + Send + Sync>(
                     solution,
                     best: b,
                     best_program: bp,
+                    elite: e,
                 } = complete::complete(program.clone(), env, params, rng, counters, stop);
+                elite.merge(e);
                 if b > best || best_program.is_none() {
                     best = best.max(b);
                     best_program = bp.or(best_program);
                 }
                 if let Some(s) = solution {
                     report(progress, rollouts, 1.0, counters, started);
-                    return (Some((s, Some(key))), 1.0, best_program, rollouts);
+                    return (Some((s, Some(key))), 1.0, best_program, elite, rollouts);
                 }
                 cache.insert(key, b);
                 report(progress, rollouts, best, counters, started);
@@ -856,7 +962,7 @@ fn search<D: Domain + Clone + Send + Sync>(
             }
         }
     }
-    (None, best, best_program, rollouts)
+    (None, best, best_program, elite, rollouts)
 }
 
 /// Tell the progress display where one round's tree search stands.

@@ -273,6 +273,31 @@ pub fn stmt_at<'a>(prog: &'a mut Vec<Stmt>, path: &[(u16, u8)]) -> Option<&'a mu
 /// Remove every hole: a finished program's holes were never reached. A loop left with an empty body
 /// was never entered on the search seeds (entering it would have reached its hole), so it goes too,
 /// rather than spin on an unseen state; so does a branch left empty on both sides.
+/// The same program up to its inferred conditions.
+pub fn same_shape(a: &[Stmt], b: &[Stmt]) -> bool {
+    a.len() == b.len()
+        && a.iter().zip(b).all(|(x, y)| match (x, y) {
+            (Stmt::Act { action: p, .. }, Stmt::Act { action: q, .. }) => p == q,
+            (Stmt::While { cond: c, body: x }, Stmt::While { cond: d, body: y }) => {
+                c == d && same_shape(x, y)
+            }
+            (
+                Stmt::If {
+                    cond: c,
+                    then: t,
+                    otherwise: o,
+                },
+                Stmt::If {
+                    cond: d,
+                    then: u,
+                    otherwise: e,
+                },
+            ) => c == d && same_shape(t, u) && same_shape(o, e),
+            (Stmt::Hole(h), Stmt::Hole(k)) => h == k,
+            _ => false,
+        })
+}
+
 pub fn strip_holes(block: &mut Vec<Stmt>) {
     block.retain(|s| !matches!(s, Stmt::Hole(_)));
     for s in block.iter_mut() {

@@ -464,3 +464,34 @@ fn the_domain_says_which_skill_makes_which_predicate_true_and_loops_say_what_end
     }];
     assert_eq!(super::prog::loop_exits(&positive, &[(0, 0), (0, 0)]), 0);
 }
+
+#[test]
+fn the_elite_keeps_the_best_distinct_programs_in_order() {
+    use super::complete::Elite;
+    let v = vocab();
+    let a = act(action(&v, "move()"));
+    let b = act(action(&v, "turnLeft()"));
+    let c = act(action(&v, "turnRight()"));
+    let mut e = Elite::new(2);
+    e.offer(1.0, std::slice::from_ref(&a));
+    e.offer(3.0, std::slice::from_ref(&b));
+    // The same program with other inferred conditions is not another one.
+    let mut b2 = b.clone();
+    if let Stmt::Act { pre, .. } = &mut b2 {
+        *pre = Abs::of_state(1, 3);
+    }
+    e.offer(5.0, &[b2]);
+    e.offer(2.0, std::slice::from_ref(&c));
+    e.offer(f64::NAN, std::slice::from_ref(&a));
+    let kept: Vec<(f64, Vec<Stmt>)> = e.programs.clone();
+    assert_eq!(kept, vec![(3.0, vec![b.clone()]), (2.0, vec![c.clone()])]);
+    // Ties keep the earlier first; a worse one than the last of a full elite is not taken.
+    let mut f = Elite::new(3);
+    f.offer(2.0, std::slice::from_ref(&c));
+    f.merge(e);
+    assert_eq!(f.programs.len(), 2);
+    assert_eq!(f.programs[1], (2.0, vec![c]));
+    f.offer(0.5, &[a.clone(), a]);
+    assert_eq!(f.programs.len(), 3);
+    assert_eq!(Elite::new(0).capacity, 0);
+}

@@ -618,6 +618,29 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
     );
     // Better than doing nothing: idling earns nothing and crashes.
     assert!(best > 1.0, "best {best}");
+    // The program was chosen among the best on the search seeds by its mean on the selection
+    // seeds: no worse there than the best on the search seeds, and that mean is `eval`'s.
+    let sel = &v["selection"];
+    assert_eq!(sel["seeds"], "200000..200200");
+    let chosen = sel["mean_reward"].as_f64().expect("selection mean");
+    let first = sel["first_mean_reward"].as_f64().expect("first mean");
+    assert!(chosen >= first, "{chosen} < {first}");
+    assert!(sel["rank"].as_u64().expect("rank") < sel["candidates"].as_u64().expect("n"));
+    let on_selection = regusc(&[
+        "eval",
+        &file,
+        "--env",
+        "highway",
+        "--task",
+        "highway",
+        "--seeds",
+        "200000..200200",
+        "--format",
+        "json",
+    ]);
+    let s: serde_json::Value = serde_json::from_slice(&on_selection.stdout).expect("json");
+    let m = s["mean_reward"].as_f64().expect("mean");
+    assert!((m - chosen).abs() < 1e-9, "{m} vs {chosen}");
     let eval = regusc(&[
         "eval",
         &file,

@@ -88,6 +88,8 @@ pub struct Highway {
     task: Task,
     scene: Scene,
     fuel: u64,
+    /// The synthesizer's horizon (`Domain::set_horizon`), kept across resets.
+    horizon: Option<u64>,
     skills: u64,
     reward: f64,
     crashed: bool,
@@ -110,6 +112,7 @@ impl Highway {
                 Vec::new(),
             ),
             fuel: tasks::FUEL,
+            horizon: None,
             skills: 0,
             reward: 0.0,
             crashed: false,
@@ -303,7 +306,7 @@ impl Domain for Highway {
     fn status(&self) -> Option<Termination> {
         if self.crashed {
             Some(Termination::Failure)
-        } else if self.skills >= self.fuel {
+        } else if self.skills >= self.horizon.map_or(self.fuel, |h| h.min(self.fuel)) {
             Some(Termination::Fuel)
         } else if self.idle_iterations >= STALL_ITERATIONS {
             Some(Termination::Limit)
@@ -333,6 +336,10 @@ impl Domain for Highway {
 
     fn agent_position(&self) -> u64 {
         self.skills
+    }
+
+    fn set_horizon(&mut self, skills: Option<u64>) {
+        self.horizon = skills;
     }
 }
 

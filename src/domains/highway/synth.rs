@@ -11,6 +11,15 @@
 //! - λ 0.2, 80 pops per sketch, the tree's Cp 0.2, and the budget of 2·10⁵ environment steps.
 //! - One round: held-out validation measures the program (success: no crash); failing seeds do
 //!   not join the search (every program crashes somewhere in dense traffic).
+//! - Not the artifact's: the result is chosen among the 32 best complete programs on the search
+//!   seeds by their mean on 200 selection seeds of the task (`Config::select`). Six stochastic
+//!   seeds rank programs poorly: on search seeds 0..4 the best program there averages 4.3, 0.8,
+//!   3.2 and 0.5 on the selection seeds, the chosen one 6.8, 4.7, 5.8 and 4.4 (held-out: 5.7, 3.1,
+//!   4.4 and 3.9 instead of 3.9, 0.9, 3.0 and 0.5).
+//! - Not the artifact's either: no horizon curriculum by default. `--horizons 10,20` runs the
+//!   artifact's (a program must drive 10, then 20 skills without a crash on every search seed
+//!   before the full 30); it commits the search to the first program that survives, often one that
+//!   only slows down, and measured worse: held-out 4.8, 1.3, 0.0 and 0.0 on search seeds 0..3.
 
 use super::{Highway, Task};
 use crate::domain::Domain;
@@ -41,5 +50,7 @@ pub fn config(_task: Task) -> Config {
     c.params.lambda = 0.2;
     c.params.pops = 80;
     c.params.pops_multi_loop = 80;
+    c.params.elite = 32;
+    c.select = 200;
     c
 }

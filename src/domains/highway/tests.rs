@@ -293,3 +293,27 @@ fn bad_world_files_are_diagnostics() {
     let crowd = "vehicle 1 10 20\n".repeat(world::MAX_VEHICLES + 1);
     assert_eq!(code(&format!("ego 1 5 25\n{crowd}")), "E0411");
 }
+
+#[test]
+fn a_horizon_ends_runs_early_as_fuel_and_survives_resets() {
+    let mut h = Highway::new(Task::HighwaySparse);
+    h.set_horizon(Some(7));
+    h.reset_seed(3);
+    let mut skills = 0;
+    while h.status().is_none() {
+        h.skill(2, &[]);
+        skills += 1;
+    }
+    assert_eq!((skills, h.status()), (7, Some(Termination::Fuel)));
+    // Beyond the task's fuel, the fuel wins; `None` gives it back.
+    for (horizon, expect) in [(Some(1000), tasks::FUEL), (None, tasks::FUEL)] {
+        h.set_horizon(horizon);
+        h.reset_seed(3);
+        let mut skills = 0;
+        while h.status().is_none() {
+            h.skill(2, &[]);
+            skills += 1;
+        }
+        assert_eq!(skills, expect);
+    }
+}
