@@ -199,7 +199,8 @@ pub fn units_between_loops(block: Vec<Stmt>) -> Vec<Stmt> {
 /// The value term of a node's score.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum UctValue {
-    /// The best rollout reward seen below the node (the artifact).
+    /// The best rollout reward seen below the node (the artifact); −∞ before the first (a
+    /// maximizing search's rewards may be negative: a highway crash is −1).
     #[default]
     Best,
     /// The mean rollout reward below the node (the paper's UCT).
@@ -250,7 +251,7 @@ impl Tree {
                 parent: None,
                 children: None,
                 visits: 0,
-                best: 0.0,
+                best: f64::NEG_INFINITY,
                 total: 0.0,
                 depth: 0,
                 exhausted: false,
@@ -291,7 +292,7 @@ impl Tree {
                 parent: Some(n),
                 children: None,
                 visits: 0,
-                best: 0.0,
+                best: f64::NEG_INFINITY,
                 total: 0.0,
                 depth,
                 exhausted: false,
