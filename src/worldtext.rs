@@ -8,6 +8,18 @@ pub struct Word<'a> {
     pub text: &'a str,
 }
 
+impl Word<'_> {
+    /// The word as a whole number (`7`, not `+7`, `7.0` or `-1`).
+    pub fn whole(self) -> Option<u64> {
+        self.text.parse::<u64>().ok()
+    }
+
+    /// The word as a finite decimal number (`0.5`, `-3`, `1e-3`; not `inf` or `NaN`).
+    pub fn decimal(self) -> Option<f64> {
+        self.text.parse::<f64>().ok().filter(|x| x.is_finite())
+    }
+}
+
 /// The lines of `text` as (offset of the line, content without comment and line end).
 pub fn lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
     let mut offset = 0usize;
@@ -50,6 +62,20 @@ pub fn words(at: usize, line: &str) -> Vec<Word<'_>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_are_whole_or_finite_decimals() {
+        let w = |text| Word { at: 0, text };
+        assert_eq!(w("7").whole(), Some(7));
+        for bad in ["-1", "7.0", "x", ""] {
+            assert_eq!(w(bad).whole(), None, "{bad}");
+        }
+        assert_eq!(w("-3").decimal(), Some(-3.0));
+        assert_eq!(w("1e-3").decimal(), Some(0.001));
+        for bad in ["inf", "NaN", "-infinity", "1,5", ""] {
+            assert_eq!(w(bad).decimal(), None, "{bad}");
+        }
+    }
 
     #[test]
     fn lines_lose_comments_and_words_keep_offsets() {

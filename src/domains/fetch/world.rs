@@ -410,16 +410,13 @@ impl World {
 }
 
 fn whole(w: Word<'_>) -> Result<u64, WorldErrorKind> {
-    w.text
-        .parse::<u64>()
-        .map_err(|_| WorldErrorKind::BadNumber(w.text.to_string()))
+    w.whole()
+        .ok_or_else(|| WorldErrorKind::BadNumber(w.text.to_string()))
 }
 
 fn decimal(w: Word<'_>) -> Result<f64, WorldErrorKind> {
-    match w.text.parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        _ => Err(WorldErrorKind::BadNumber(w.text.to_string())),
-    }
+    w.decimal()
+        .ok_or_else(|| WorldErrorKind::BadNumber(w.text.to_string()))
 }
 
 /// The task to run a world with: `requested` (the flag, else the file's stem), else the world's own,

@@ -331,16 +331,13 @@ impl World {
 }
 
 fn whole(w: Word<'_>) -> Result<u64, WorldErrorKind> {
-    w.text
-        .parse::<u64>()
-        .map_err(|_| WorldErrorKind::BadNumber(w.text.to_string()))
+    w.whole()
+        .ok_or_else(|| WorldErrorKind::BadNumber(w.text.to_string()))
 }
 
 fn decimal(w: Word<'_>) -> Result<f64, WorldErrorKind> {
-    match w.text.parse::<f64>() {
-        Ok(x) if x.is_finite() => Ok(x),
-        _ => Err(WorldErrorKind::BadNumber(w.text.to_string())),
-    }
+    w.decimal()
+        .ok_or_else(|| WorldErrorKind::BadNumber(w.text.to_string()))
 }
 
 fn placed<'a>(args: &[Word<'a>], other: bool) -> Result<Placed, (Word<'a>, WorldErrorKind)> {
