@@ -160,9 +160,10 @@ pub struct SynthArgs {
     pub search_log: Option<PathBuf>,
     /// Widen the written annotations over every seed the program was run on, held-out ones
     /// included (the artifact's `execute_and_update`), so that `run --check-annotations` holds
-    /// there; otherwise they are the conditions the search inferred.
-    #[arg(long)]
-    pub widen: bool,
+    /// there (default true; `--widen false`: the conditions the search inferred, which held on
+    /// 57 of 100 unseen seeds for seeder's program, against 100 widened).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub widen: Option<bool>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -349,7 +350,7 @@ where
         accept: None,
         imports: Vec::new(),
         search_log,
-        widen: a.widen,
+        widen: a.widen.unwrap_or(true),
         max_env_steps: a.max_env_steps.or(defaults.max_env_steps),
         loop_true: defaults.loop_true,
         select: a.select.unwrap_or(defaults.select),

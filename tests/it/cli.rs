@@ -517,8 +517,9 @@ fn synth_search_log_has_every_pop() {
     assert!(stderr(&o).contains("error[E0503]"), "{}", stderr(&o));
 }
 
-/// `--widen`: the annotations are widened over every seed the program ran on, so that
-/// `run --check-annotations` holds on the held-out seeds too; the program is the same.
+/// By default the annotations are widened over every seed the program ran on, so that
+/// `run --check-annotations` holds on the held-out seeds too; `--widen false` writes the same
+/// program with the conditions the search inferred.
 #[test]
 fn synth_widen_makes_the_annotations_hold_on_held_out_seeds() {
     let d = scratch("widen");
@@ -531,10 +532,12 @@ fn synth_widen_makes_the_annotations_hold_on_held_out_seeds() {
         "--holdout",
         "100",
     ];
-    let plain = stdout(&regusc(&args));
+    let mut without = args.to_vec();
+    without.extend(["--widen", "false"]);
+    let plain = stdout(&regusc(&without));
     let path = d.join("maze.regus").display().to_string();
     let mut with = args.to_vec();
-    with.extend(["--widen", "--out", path.as_str()]);
+    with.extend(["--out", path.as_str()]);
     let o = regusc(&with);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let widened = std::fs::read_to_string(&path).expect("written");
@@ -545,6 +548,17 @@ fn synth_widen_makes_the_annotations_hold_on_held_out_seeds() {
             .join("\n")
     };
     assert_eq!(body(&plain), body(&widened), "only the annotations differ");
+    let annotations = |t: &str| {
+        t.lines()
+            .filter(|l| l.trim_start().starts_with('@'))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_ne!(
+        annotations(&plain),
+        annotations(&widened),
+        "widening changes some annotation"
+    );
     for seed in (100_000..100_100).step_by(5) {
         let o = regusc(&[
             "run",
