@@ -6,8 +6,8 @@ use crate::diag::Diagnostic;
 use crate::domain::{Domain, DomainInfo};
 use crate::span::FileId;
 
-/// A domain as the command line drives it.
-pub(crate) trait Env: Domain + Clone + Send + Sized
+/// A domain as the command line (and the Python bindings, `python/`) drive it.
+pub trait Env: Domain + Clone + Send + Sized
 where
     Self::State: Clone + Send + Sync,
 {

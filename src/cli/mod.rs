@@ -33,11 +33,14 @@ macro_rules! errln {
 mod check;
 mod convert;
 mod curriculum;
-pub(crate) mod env;
+pub mod env;
 mod lsp;
 mod run;
 mod synth;
 mod world;
+
+/// The header `regusc synth` writes above a synthesized program (for the Python bindings too).
+pub use synth::program_text;
 
 use crate::diag::{ColorChoice, Diagnostic};
 use clap::{Parser, Subcommand, ValueEnum};

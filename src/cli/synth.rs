@@ -362,7 +362,13 @@ where
     if show {
         errln!();
     }
-    let text = program_text(&a, D::task_name(task), &result, cfg.params.maximize);
+    let text = program_text(
+        &a.env,
+        a.seed,
+        D::task_name(task),
+        &result,
+        cfg.params.maximize,
+    );
     let title = format!(
         "regusc synth --env {} --task {} --seed {}",
         info.name,
@@ -469,8 +475,9 @@ fn interrupt_flag() -> Arc<AtomicBool> {
     flag
 }
 
-/// The program with a header that says how it was found and how well it does.
-fn program_text(a: &SynthArgs, task: &str, r: &Synthesis, maximize: bool) -> String {
+/// The program with a header that says how it was found (`regusc synth --env ENV --task TASK
+/// --seed SEED`) and how well it does.
+pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: bool) -> String {
     let seeds = r
         .search_seeds
         .iter()
@@ -478,8 +485,7 @@ fn program_text(a: &SynthArgs, task: &str, r: &Synthesis, maximize: bool) -> Str
         .collect::<Vec<_>>()
         .join(", ");
     let mut header = vec![format!(
-        "// Synthesized by `regusc synth --env {} --task {task} --seed {}`.",
-        a.env, a.seed
+        "// Synthesized by `regusc synth --env {env} --task {task} --seed {seed}`."
     )];
     let stopped = if r.cancelled {
         " before Ctrl-C"
