@@ -1,0 +1,468 @@
+//! `regusc.synth`: the library's synthesizer with the domain's defaults, the `regusc synth`
+//! options as keyword arguments, the GIL released, and Ctrl-C polled from a watcher.
+
+use crate::{domain_info, unknown_task, vocabulary, SynthInterrupted};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyRange};
+use regusc::cli::env::Env;
+use regusc::session::Session;
+use regusc::synth::{self as search, Config, Strategy, Synthesis};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+/// The keyword options `synth` accepts beyond its named parameters (the `regusc synth` flags).
+const OPTIONS: &[&str] = &[
+    "seeds",
+    "rollouts",
+    "max_env_steps",
+    "pops",
+    "multi_loop_pops",
+    "lambda_",
+    "max_loops",
+    "holdout",
+    "rounds",
+    "cp",
+    "uct",
+    "close_exiting_loops",
+    "checks",
+    "stage_pops",
+    "unit_holes",
+    "unit_between_loops",
+    "sequence_first",
+    "condition_prior",
+    "keep_sketch",
+    "subgoal_top_level",
+    "keep_loop_exits",
+    "resume",
+    "widen",
+    "strategy",
+    "sketch",
+    "threads",
+];
+
+/// How often the watcher asks Python whether a signal (Ctrl-C) arrived.
+const POLL: Duration = Duration::from_millis(20);
+
+/// One row of the learning curve: after a rollout, the best mean reward on the round's search
+/// seeds against the programs run, the environment steps and the seconds so far.
+#[derive(Clone, Copy, Debug)]
+struct Point {
+    round: usize,
+    rollouts: usize,
+    best: f64,
+    programs: u64,
+    env_steps: u64,
+    seconds: f64,
+}
+
+/// What `regusc.synth` found, and the search's figures (the fields of `regusc synth --format
+/// json`). `source` is the program as `regusc synth` writes it: a header saying how it was found
+/// and how well it does, then the program with the inferred `@pre`/`@post` of every skill call.
+#[pyclass(module = "regusc", frozen)]
+pub struct SynthResult {
+    env: &'static str,
+    task: &'static str,
+    seed: u64,
+    source: String,
+    r: Synthesis,
+    curve: Vec<Point>,
+}
+
+#[pymethods]
+impl SynthResult {
+    #[getter]
+    fn env(&self) -> &'static str {
+        self.env
+    }
+    #[getter]
+    fn task(&self) -> &'static str {
+        self.task
+    }
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.seed
+    }
+    /// The annotated program with its header (the best so far if none solved the search seeds).
+    #[getter]
+    fn source(&self) -> &str {
+        &self.source
+    }
+    /// Whether a program reached the goal on every search seed.
+    #[getter]
+    fn found(&self) -> bool {
+        self.r.source.is_some()
+    }
+    #[getter]
+    fn search_seeds(&self) -> Vec<u64> {
+        self.r.search_seeds.clone()
+    }
+    #[getter]
+    fn check_seeds(&self) -> Vec<u64> {
+        self.r.check_seeds.clone()
+    }
+    /// The best mean reward on the search seeds.
+    #[getter]
+    fn search_reward(&self) -> f64 {
+        self.r.search_reward
+    }
+    /// The held-out validation (`seeds` a `range`, `counted`, `mean_reward`, `success_rate`,
+    /// `first_failure`), or `None` when no program was validated.
+    #[getter]
+    fn holdout<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(v) = &self.r.validation else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item(
+            "seeds",
+            PyRange::new(py, v.seeds.start as isize, v.seeds.end as isize)?,
+        )?;
+        d.set_item("counted", v.counted)?;
+        d.set_item("mean_reward", v.mean_reward)?;
+        d.set_item("success_rate", v.success_rate)?;
+        d.set_item("first_failure", v.first_failure)?;
+        Ok(Some(d))
+    }
+    /// The held-out success rate, or `None` when no program was validated.
+    #[getter]
+    fn success_rate(&self) -> Option<f64> {
+        self.r.validation.as_ref().map(|v| v.success_rate)
+    }
+    #[getter]
+    fn wall_seconds(&self) -> f64 {
+        self.r.elapsed.as_secs_f64()
+    }
+    #[getter]
+    fn programs_evaluated(&self) -> u64 {
+        self.r.counters.programs
+    }
+    #[getter]
+    fn environment_steps(&self) -> u64 {
+        self.r.counters.env_steps
+    }
+    #[getter]
+    fn rollouts(&self) -> usize {
+        self.r.rollouts
+    }
+    #[getter]
+    fn rounds(&self) -> usize {
+        self.r.rounds
+    }
+    #[getter]
+    fn timed_out(&self) -> bool {
+        self.r.timed_out
+    }
+    /// Whether Ctrl-C stopped the search.
+    #[getter]
+    fn cancelled(&self) -> bool {
+        self.r.cancelled
+    }
+    /// The learning curve: one dict per rollout (`round`, `rollouts`, `best`, `programs`,
+    /// `env_steps`, `seconds`).
+    #[getter]
+    fn curve<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.curve
+            .iter()
+            .map(|p| {
+                let d = PyDict::new(py);
+                d.set_item("round", p.round)?;
+                d.set_item("rollouts", p.rollouts)?;
+                d.set_item("best", p.best)?;
+                d.set_item("programs", p.programs)?;
+                d.set_item("env_steps", p.env_steps)?;
+                d.set_item("seconds", p.seconds)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// Compile `source` (it imports its domain).
+    fn compile(&self, py: Python<'_>) -> PyResult<crate::program::Program> {
+        let name = format!("{}.regus", self.task);
+        crate::program::compile(py, &self.source, None, Some(name), Vec::new(), false)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "SynthResult(env={:?}, task={:?}, found={}, success_rate={:?}, wall_seconds={:.2}, cancelled={})",
+            self.env,
+            self.task,
+            self.found(),
+            self.success_rate(),
+            self.wall_seconds(),
+            self.r.cancelled
+        )
+    }
+}
+
+/// The value of option `key`, converted, or a `TypeError` that says what it should be.
+fn get<'py, T: FromPyObjectOwned<'py>>(
+    key: &str,
+    v: &Bound<'py, PyAny>,
+    what: &str,
+) -> PyResult<T> {
+    v.extract::<T>()
+        .map_err(|_| PyTypeError::new_err(format!("synth option `{key}` must be {what}")))
+}
+
+fn strategy(name: &str) -> PyResult<Strategy> {
+    Ok(match name {
+        "regus" => Strategy::Regus,
+        "enum-s+prog" => Strategy::EnumSProg,
+        "sket+enum-r" => Strategy::SketEnumR,
+        "enum-r" => Strategy::EnumR,
+        "enum-s" => Strategy::EnumS,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "unknown strategy `{name}`: the strategies are regus, enum-s+prog, sket+enum-r, enum-r, enum-s"
+            )))
+        }
+    })
+}
+
+/// Apply the keyword options to the domain's defaults. Returns the sketch's source and the
+/// thread count, which need the vocabulary and the pool.
+fn apply(
+    cfg: &mut Config,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<(Option<String>, Option<usize>)> {
+    let (mut sketch, mut threads) = (None, None);
+    let Some(options) = options else {
+        return Ok((sketch, threads));
+    };
+    let p = &mut cfg.params;
+    for (k, v) in options.iter() {
+        let key: String = k.extract()?;
+        let n = "a non-negative int";
+        let b = "a bool";
+        match key.as_str() {
+            "seeds" => cfg.seeds = get(&key, &v, n)?,
+            "rollouts" => cfg.rollouts = get(&key, &v, n)?,
+            "max_env_steps" => cfg.max_env_steps = get(&key, &v, "an int or None")?,
+            "pops" => {
+                p.pops = get(&key, &v, n)?;
+                p.pops_multi_loop = p.pops;
+            }
+            "multi_loop_pops" => p.pops_multi_loop = get(&key, &v, n)?,
+            "lambda_" => p.lambda = get(&key, &v, "a float")?,
+            "max_loops" => cfg.max_loops = get(&key, &v, n)?,
+            "holdout" => cfg.holdout = get(&key, &v, n)?,
+            "rounds" => cfg.rounds = get(&key, &v, n)?,
+            "cp" => {
+                let cp: f64 = get(&key, &v, "a float")?;
+                if !(cp.is_finite() && cp >= 0.0) {
+                    return Err(PyValueError::new_err("cp must be a number of 0 or more"));
+                }
+                cfg.cp = cp;
+            }
+            "uct" => {
+                cfg.uct = match get::<String>(&key, &v, "\"best\" or \"mean\"")?.as_str() {
+                    "best" => search::mcts::UctValue::Best,
+                    "mean" => search::mcts::UctValue::Mean,
+                    other => {
+                        return Err(PyValueError::new_err(format!(
+                            "uct must be \"best\" or \"mean\", not {other:?}"
+                        )))
+                    }
+                }
+            }
+            "close_exiting_loops" => p.close_exiting_loops = get(&key, &v, b)?,
+            "checks" => cfg.checks = get(&key, &v, n)?,
+            "stage_pops" => p.stage_pops = get(&key, &v, "an int or None")?,
+            "unit_holes" => cfg.unit_holes = get(&key, &v, b)?,
+            "unit_between_loops" => cfg.unit_between_loops = get(&key, &v, b)?,
+            "sequence_first" => cfg.sequence_first = get(&key, &v, b)?,
+            "condition_prior" => cfg.condition_prior = get(&key, &v, b)?,
+            "keep_sketch" => cfg.keep_sketch = get(&key, &v, b)?,
+            "subgoal_top_level" => p.subgoal_top_level = get(&key, &v, b)?,
+            "keep_loop_exits" => p.keep_loop_exits = get(&key, &v, b)?,
+            "resume" => p.resume = get(&key, &v, b)?,
+            "widen" => cfg.widen = get(&key, &v, b)?,
+            "strategy" => cfg.strategy = strategy(&get::<String>(&key, &v, "a str")?)?,
+            "sketch" => sketch = Some(get::<String>(&key, &v, "the source of a sketch")?),
+            "threads" => {
+                let t: usize = get(&key, &v, n)?;
+                if t == 0 {
+                    return Err(PyValueError::new_err("threads must be at least 1"));
+                }
+                threads = Some(t);
+            }
+            other => {
+                let hint = match regusc::diag::did_you_mean(other, OPTIONS.iter().copied()) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => format!("the options are: {}", OPTIONS.join(", ")),
+                };
+                return Err(PyTypeError::new_err(format!(
+                    "synth() got an unexpected keyword argument `{other}`: {hint}"
+                )));
+            }
+        }
+    }
+    Ok((sketch, threads))
+}
+
+/// Synthesize a program for `task` of `env` from its rewards alone, as `regusc synth` does.
+#[pyfunction]
+#[pyo3(signature = (env, task, seed=0, timeout=None, **options))]
+pub fn synth(
+    py: Python<'_>,
+    env: &str,
+    task: &str,
+    seed: u64,
+    timeout: Option<f64>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<SynthResult> {
+    let info = domain_info(env)?;
+    if timeout.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+        return Err(PyValueError::new_err(
+            "timeout must be a positive number of seconds",
+        ));
+    }
+    regusc::with_env!(info.name, D => synth_in::<D>(py, task, seed, timeout, options))
+        .unwrap_or_else(|| Err(PyValueError::new_err("the domain is not registered")))
+}
+
+fn synth_in<D: Env + Sync>(
+    py: Python<'_>,
+    task_name: &str,
+    seed: u64,
+    timeout: Option<f64>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<SynthResult>
+where
+    D::State: Clone + Send + Sync,
+{
+    let info = D::domain_info();
+    let task = D::task_from_name(task_name).ok_or_else(|| unknown_task(info, task_name))?;
+    let mut cfg = D::synth_config(task);
+    cfg.seed = seed;
+    cfg.timeout = timeout.map(Duration::from_secs_f64);
+    let (sketch, threads) = apply(&mut cfg, options)?;
+    let vocab = vocabulary(info)?;
+    if let Some(text) = sketch {
+        cfg.sketch = Some(sketch_of(py, info.name, &text, &vocab)?);
+    }
+    let cancel = Arc::new(AtomicBool::new(false));
+    cfg.cancel = Some(cancel.clone());
+    let pool = match threads {
+        None => None,
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| PyValueError::new_err(format!("cannot start threads: {e}")))?,
+        ),
+    };
+
+    let make = |seed: u64| D::synth_start(task, seed);
+    let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
+        search::validate(Session::with_env(info.name), source, seeds, &|| {
+            D::new(task)
+        })
+    };
+    let mut curve = Vec::new();
+    let (result, signal) = py.detach(|| {
+        let search = || {
+            let mut progress = |p: &search::Progress| {
+                curve.push(Point {
+                    round: p.round,
+                    rollouts: p.rollouts,
+                    best: p.best,
+                    programs: p.counters.programs,
+                    env_steps: p.counters.env_steps,
+                    seconds: p.elapsed.as_secs_f64(),
+                })
+            };
+            let mut run =
+                || search::synthesize(&vocab, info, &make, &validate, &cfg, &mut progress);
+            match &pool {
+                Some(pool) => pool.install(run),
+                None => run(),
+            }
+        };
+        watch(search, &cancel)
+    });
+    let source = regusc::cli::program_text(
+        info.name,
+        seed,
+        D::task_name(task),
+        &result,
+        cfg.params.maximize,
+    );
+    let out = SynthResult {
+        env: info.name,
+        task: D::task_name(task),
+        seed,
+        source,
+        r: result,
+        curve,
+    };
+    match signal {
+        None => Ok(out),
+        Some(e) if e.is_instance_of::<pyo3::exceptions::PyKeyboardInterrupt>(py) => {
+            let err = SynthInterrupted::new_err(
+                "the synthesis was interrupted; `.result` holds the best program so far",
+            );
+            err.value(py).setattr("result", out)?;
+            Err(err)
+        }
+        // Another signal handler raised: its exception, as Python would raise it.
+        Some(e) => Err(e),
+    }
+}
+
+/// Run `search` on a thread of its own while this one, the caller's, asks Python every
+/// [`POLL`] whether a signal handler raised (Ctrl-C's `KeyboardInterrupt`); if one did, raise
+/// `cancel`, which the search polls, and wait for its best so far.
+fn watch<T: Send>(search: impl FnOnce() -> T + Send, cancel: &AtomicBool) -> (T, Option<PyErr>) {
+    std::thread::scope(|s| {
+        let handle = s.spawn(search);
+        let mut signal = None;
+        while !handle.is_finished() {
+            std::thread::sleep(POLL);
+            if signal.is_none() {
+                if let Err(e) = Python::attach(|py| py.check_signals()) {
+                    cancel.store(true, Ordering::SeqCst);
+                    signal = Some(e);
+                }
+            }
+        }
+        match handle.join() {
+            Ok(t) => (t, signal),
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
+    })
+}
+
+/// A sketch (a program with `??` holes) as the synthesizer's starting point.
+fn sketch_of(
+    py: Python<'_>,
+    env: &str,
+    text: &str,
+    vocab: &search::Vocabulary,
+) -> PyResult<Vec<search::prog::Stmt>> {
+    let mut s = Session::with_env(env);
+    s.options.sketch = true;
+    let id = s.add_source("<sketch>", text);
+    let c = s.compile(id);
+    let diagnostics = crate::diag::convert_all(&s.map, &c.diagnostics);
+    let Some(p) = c.program else {
+        return Err(crate::diag::error_with::<crate::CompileError>(
+            py,
+            "the sketch does not compile",
+            diagnostics,
+        ));
+    };
+    search::sketch_from_ir(&p, vocab).map_err(|span| {
+        let d = regusc::diag::Diagnostic::error("E0510", "the synthesizer cannot complete this sketch")
+            .with_label(span, "not a skill call, a hole, or a loop or branch on one literal or `true`")
+            .with_hint("sketches are made of `while`/`if` on `p()`, `not p()` or `true`, skill calls and `??` holes");
+        crate::diag::error_with::<crate::CompileError>(
+            py,
+            "the synthesizer cannot complete this sketch",
+            vec![crate::diag::convert(&s.map, &d)],
+        )
+    })
+}
