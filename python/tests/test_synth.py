@@ -1,0 +1,95 @@
+"""regusc.synth: a short search, its figures, determinism, options, and Ctrl-C."""
+
+import _thread
+import threading
+import time
+
+import pytest
+
+import regusc
+
+
+def body(source: str) -> str:
+    """The program without its header (whose last line has the wall time)."""
+    return "\n".join(line for line in source.splitlines() if not line.startswith("//"))
+
+
+def test_synth_clean_house():
+    r = regusc.synth(env="karel", task="cleanHouse")
+    assert isinstance(r, regusc.SynthResult)
+    assert (r.env, r.task, r.seed) == ("karel", "cleanHouse", 0)
+    assert r.found and not r.cancelled and not r.timed_out
+    assert r.success_rate == 1.0
+    h = r.holdout
+    assert h["seeds"] == range(100000, 101000) and h["success_rate"] == 1.0
+    assert h["first_failure"] is None
+    assert r.search_seeds[:5] == [0, 1000, 2000, 3000, 4000]
+    assert r.source.startswith(
+        "// Synthesized by `regusc synth --env karel --task cleanHouse --seed 0`."
+    )
+    assert "@pre(" in r.source and "import karel;" in r.source
+    assert r.rollouts >= 1 and r.rounds >= 1
+    assert r.programs_evaluated > 0 and r.environment_steps > 0 and r.wall_seconds > 0
+    assert r.curve and r.curve[-1]["best"] == pytest.approx(1.0)
+    assert r.curve[-1]["env_steps"] <= r.environment_steps
+    # The program is checked and run by the real pipeline.
+    p = r.compile()
+    assert p.eval(seeds=range(200)).success_rate == 1.0
+    assert "cleanHouse" in repr(r)
+
+
+def test_synth_is_a_function_of_its_seed():
+    a = regusc.synth(env="karel", task="stairClimber", seed=3)
+    b = regusc.synth(env="karel", task="stairClimber", seed=3, threads=1)
+    assert body(a.source) == body(b.source)
+    assert (a.programs_evaluated, a.environment_steps) == (b.programs_evaluated, b.environment_steps)
+    assert a.search_seeds[0] == 3
+
+
+def test_synth_options_reach_the_search():
+    r = regusc.synth(env="karel", task="topOff", holdout=100, seeds=2, checks=0)
+    assert r.found and r.holdout["seeds"] == range(100000, 100100)
+    assert r.search_seeds[:2] == [0, 1000] and r.check_seeds == []
+    # One rollout per round and no rounds of validation but the first.
+    one = regusc.synth(env="karel", task="topOff", rollouts=1, rounds=1, holdout=10)
+    assert one.rollouts == 1 and one.rounds == 1
+
+
+def test_synth_bad_arguments():
+    with pytest.raises(ValueError, match="unknown task `maz` of karel: did you mean `maze`"):
+        regusc.synth(env="karel", task="maz")
+    with pytest.raises(ValueError, match="unknown environment"):
+        regusc.synth(env="carel", task="maze")
+    with pytest.raises(TypeError, match="unexpected keyword argument `rollout`.*`rollouts`"):
+        regusc.synth(env="karel", task="maze", rollout=3)
+    with pytest.raises(TypeError, match="`pops` must be"):
+        regusc.synth(env="karel", task="maze", pops="many")
+    with pytest.raises(ValueError, match="timeout"):
+        regusc.synth(env="karel", task="maze", timeout=-1)
+    with pytest.raises(ValueError, match="unknown strategy"):
+        regusc.synth(env="karel", task="maze", strategy="greedy")
+
+
+def test_synth_timeout_returns_the_best_so_far():
+    start = time.monotonic()
+    r = regusc.synth(env="karel", task="doorKey", timeout=0.5)
+    assert time.monotonic() - start < 10
+    assert r.timed_out and not r.cancelled
+    assert r.source.startswith("// Synthesized by")
+
+
+def test_keyboard_interrupt_stops_the_search_with_the_best_so_far():
+    # doorKey takes tens of seconds; Ctrl-C (as _thread.interrupt_main raises it) after 0.5 s.
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(regusc.SynthInterrupted) as e:
+            regusc.synth(env="karel", task="doorKey")
+    finally:
+        timer.cancel()
+    assert time.monotonic() - start < 10
+    assert isinstance(e.value, KeyboardInterrupt)
+    r = e.value.result
+    assert r.cancelled and r.task == "doorKey"
+    assert "before Ctrl-C" in r.source
