@@ -89,7 +89,7 @@ impl RunResult {
             None => "world".to_string(),
         };
         format!(
-            "RunResult(reward={}, steps={}, skills={}, terminated_by={:?}, task={:?}, {start})",
+            "RunResult(reward={:?}, steps={}, skills={}, terminated_by={:?}, task={:?}, {start})",
             self.reward, self.steps, self.skills, self.terminated_by, self.task
         )
     }
