@@ -14,6 +14,7 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use regusc::domain::DomainInfo;
 use regusc::session::Session;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 mod diag;
 mod gym;
@@ -77,6 +78,40 @@ pub(crate) fn vocabulary(info: &'static DomainInfo) -> PyResult<regusc::synth::V
             PyValueError::new_err(format!("the declarations of {} do not check", info.name))
         })?;
     Ok(regusc::synth::Vocabulary::new(&decls, info))
+}
+
+/// How often the watcher asks Python whether a signal (Ctrl-C) arrived.
+const POLL: std::time::Duration = std::time::Duration::from_millis(20);
+
+/// Run `work` (a search, an evaluation) on a thread of its own while this one, the caller's,
+/// asks Python every [`POLL`] whether a signal handler raised (Ctrl-C's `KeyboardInterrupt`); if
+/// one did, raise `cancel`, which `work` polls, and wait for what it has so far. Returns as soon
+/// as `work` ends.
+pub(crate) fn watch<T: Send>(
+    work: impl FnOnce() -> T + Send,
+    cancel: &AtomicBool,
+) -> (T, Option<PyErr>) {
+    std::thread::scope(|s| {
+        let (done, ended) = std::sync::mpsc::channel::<()>();
+        let handle = s.spawn(move || {
+            let t = work();
+            let _ = done.send(());
+            t
+        });
+        let mut signal = None;
+        while let Err(std::sync::mpsc::RecvTimeoutError::Timeout) = ended.recv_timeout(POLL) {
+            if signal.is_none() {
+                if let Err(e) = Python::attach(|py| py.check_signals()) {
+                    cancel.store(true, Ordering::SeqCst);
+                    signal = Some(e);
+                }
+            }
+        }
+        match handle.join() {
+            Ok(t) => (t, signal),
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
+    })
 }
 
 /// The names of every domain, in the registry's order.

@@ -4,12 +4,14 @@ use crate::diag::{self, Diagnostic};
 use crate::{domain_info, unknown_task, CompileError, WorldError};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use rayon::prelude::*;
 use regusc::cli::env::Env;
-use regusc::eval::{self, Limits, Outcome};
+use regusc::eval::{self, CancelWith, Limits, Outcome};
 use regusc::session::Session;
 use regusc::span::SourceMap;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// A session for `env` (checked) with `lib` searched for imported modules.
@@ -83,6 +85,19 @@ pub struct RunResult {
 
 #[pymethods]
 impl RunResult {
+    /// The fields as a plain dict (picklable, JSON-ready).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("reward", self.reward)?;
+        d.set_item("steps", self.steps)?;
+        d.set_item("skills", self.skills)?;
+        d.set_item("terminated_by", self.terminated_by)?;
+        d.set_item("success", self.success)?;
+        d.set_item("task", self.task)?;
+        d.set_item("seed", self.seed)?;
+        Ok(d)
+    }
+
     fn __repr__(&self) -> String {
         let start = match self.seed {
             Some(s) => format!("seed={s}"),
@@ -115,6 +130,22 @@ pub struct EvalResult {
 
 #[pymethods]
 impl EvalResult {
+    /// The fields as a plain dict (picklable, JSON-ready).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("task", self.task)?;
+        d.set_item("seeds", &self.seeds)?;
+        d.set_item("rewards", &self.rewards)?;
+        d.set_item("steps", &self.steps)?;
+        d.set_item("skills", &self.skills)?;
+        d.set_item("terminated_by", &self.terminated_by)?;
+        d.set_item("successes", &self.successes)?;
+        d.set_item("mean_reward", self.mean_reward)?;
+        d.set_item("std_reward", self.std_reward)?;
+        d.set_item("success_rate", self.success_rate)?;
+        Ok(d)
+    }
+
     #[getter]
     fn episodes(&self) -> usize {
         self.seeds.len()
@@ -235,6 +266,7 @@ impl Program {
             .or_else(|| D::task_from_name(stem(&self.name)))
             .ok_or_else(no_task::<D>)?;
         let program = &self.program;
+        let cancel = AtomicBool::new(false);
         let run_all = || -> Vec<Outcome> {
             seeds
                 .par_iter()
@@ -242,22 +274,33 @@ impl Program {
                     || D::new(task),
                     |d, &seed| {
                         d.reset_seed(seed);
-                        eval::run(program, d, Limits::default())
+                        let mut stop = CancelWith(|| cancel.load(Ordering::Relaxed));
+                        eval::run_observed(program, d, Limits::default(), &mut stop)
                     },
                 )
                 .collect()
         };
-        let outcomes = match threads {
-            None => py.detach(run_all),
+        let pool = match threads {
+            None => None,
             Some(0) => return Err(PyValueError::new_err("threads must be at least 1")),
-            Some(n) => {
-                let pool = rayon::ThreadPoolBuilder::new()
+            Some(n) => Some(
+                rayon::ThreadPoolBuilder::new()
                     .num_threads(n)
                     .build()
-                    .map_err(|e| PyValueError::new_err(format!("cannot start threads: {e}")))?;
-                py.detach(|| pool.install(run_all))
-            }
+                    .map_err(|e| PyValueError::new_err(format!("cannot start threads: {e}")))?,
+            ),
         };
+        // On its own thread, so that Ctrl-C cancels the runs and raises here.
+        let (outcomes, signal) = py.detach(|| {
+            let all = || match &pool {
+                Some(pool) => pool.install(run_all),
+                None => run_all(),
+            };
+            crate::watch(all, &cancel)
+        });
+        if let Some(e) = signal {
+            return Err(e);
+        }
         let judge = D::new(task);
         let results: Vec<RunResult> = seeds
             .iter()
@@ -343,6 +386,7 @@ impl Program {
 
     /// Run the program on every seed of `seeds` (default `range(1000)`), in parallel with the GIL
     /// released; the results come in the order of `seeds` and do not depend on `threads`.
+    /// Ctrl-C stops the runs and raises `KeyboardInterrupt`.
     #[pyo3(signature = (task=None, *, seeds=None, threads=None))]
     fn eval(
         &self,

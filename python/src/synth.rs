@@ -8,7 +8,7 @@ use pyo3::types::{PyDict, PyRange};
 use regusc::cli::env::Env;
 use regusc::session::Session;
 use regusc::synth::{self as search, Config, Strategy, Synthesis};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -41,9 +41,6 @@ const OPTIONS: &[&str] = &[
     "sketch",
     "threads",
 ];
-
-/// How often the watcher asks Python whether a signal (Ctrl-C) arrived.
-const POLL: Duration = Duration::from_millis(20);
 
 /// One row of the learning curve: after a rollout, the best mean reward on the round's search
 /// seeds against the programs run, the environment steps and the seconds so far.
@@ -176,6 +173,30 @@ impl SynthResult {
                 Ok(d)
             })
             .collect()
+    }
+
+    /// Every figure as a plain dict (picklable, JSON-ready): the keys of `regusc synth --format
+    /// json` (`program` is `source`), with `env` and `seed`.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("env", self.env)?;
+        d.set_item("task", self.task)?;
+        d.set_item("seed", self.seed)?;
+        d.set_item("found", self.found())?;
+        d.set_item("program", &self.source)?;
+        d.set_item("search_seeds", &self.r.search_seeds)?;
+        d.set_item("check_seeds", &self.r.check_seeds)?;
+        d.set_item("search_reward", self.r.search_reward)?;
+        d.set_item("holdout", self.holdout(py)?)?;
+        d.set_item("wall_seconds", self.wall_seconds())?;
+        d.set_item("programs_evaluated", self.r.counters.programs)?;
+        d.set_item("environment_steps", self.r.counters.env_steps)?;
+        d.set_item("rollouts", self.r.rollouts)?;
+        d.set_item("rounds", self.r.rounds)?;
+        d.set_item("timed_out", self.r.timed_out)?;
+        d.set_item("cancelled", self.r.cancelled)?;
+        d.set_item("curve", self.curve(py)?)?;
+        Ok(d)
     }
 
     /// Compile `source` (it imports its domain).
@@ -382,7 +403,7 @@ where
                 None => run(),
             }
         };
-        watch(search, &cancel)
+        crate::watch(search, &cancel)
     });
     let source = regusc::cli::program_text(
         info.name,
@@ -411,29 +432,6 @@ where
         // Another signal handler raised: its exception, as Python would raise it.
         Some(e) => Err(e),
     }
-}
-
-/// Run `search` on a thread of its own while this one, the caller's, asks Python every
-/// [`POLL`] whether a signal handler raised (Ctrl-C's `KeyboardInterrupt`); if one did, raise
-/// `cancel`, which the search polls, and wait for its best so far.
-fn watch<T: Send>(search: impl FnOnce() -> T + Send, cancel: &AtomicBool) -> (T, Option<PyErr>) {
-    std::thread::scope(|s| {
-        let handle = s.spawn(search);
-        let mut signal = None;
-        while !handle.is_finished() {
-            std::thread::sleep(POLL);
-            if signal.is_none() {
-                if let Err(e) = Python::attach(|py| py.check_signals()) {
-                    cancel.store(true, Ordering::SeqCst);
-                    signal = Some(e);
-                }
-            }
-        }
-        match handle.join() {
-            Ok(t) => (t, signal),
-            Err(panic) => std::panic::resume_unwind(panic),
-        }
-    })
 }
 
 /// A sketch (a program with `??` holes) as the synthesizer's starting point.

@@ -179,3 +179,25 @@ def test_every_domain_runs(programs, env, path, task, seeds):
     assert r.reward == e.rewards[0] and r.terminated_by == e.terminated_by[0]
     # The seed decides: the same seed gives the same run.
     assert p.run(task, seed=seeds[0]).steps == r.steps
+
+
+def test_keyboard_interrupt_stops_a_long_eval(programs):
+    import _thread
+    import threading
+    import time
+
+    # Highway's episodes are long (30 one-second skills among 20 cars).
+    p = regusc.compile(read(programs / "highway/highway.regus"), env="highway")
+    start = time.monotonic()
+    p.eval("highway", seeds=range(40))
+    per_seed = (time.monotonic() - start) / 40
+    seeds = range(int(60 / per_seed))  # about a minute of work
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            p.eval("highway", seeds=seeds)
+    finally:
+        timer.cancel()
+    assert time.monotonic() - start < 15

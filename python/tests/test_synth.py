@@ -93,3 +93,23 @@ def test_keyboard_interrupt_stops_the_search_with_the_best_so_far():
     r = e.value.result
     assert r.cancelled and r.task == "doorKey"
     assert "before Ctrl-C" in r.source
+
+
+def test_sketch_option():
+    sketch = "import karel;\nwhile (not present(marker)) {\n    ??\n}\n??\n"
+    plain = regusc.synth(env="karel", task="fourCorners", sketch=sketch, rounds=1, holdout=50)
+    assert plain.found and "put(marker);" in plain.source
+    kept = regusc.synth(
+        env="karel", task="fourCorners", sketch=sketch, rounds=1, holdout=50, keep_loop_exits=True
+    )
+    assert not kept.found and kept.programs_evaluated > 0
+
+
+def test_a_sketch_the_synthesizer_cannot_complete_is_a_compile_error():
+    bad = "import karel;\nwhile (frontIsClear() and leftIsClear()) {\n    ??\n}\n"
+    with pytest.raises(regusc.CompileError) as e:
+        regusc.synth(env="karel", task="maze", sketch=bad)
+    assert [d.code for d in e.value.diagnostics] == ["E0510"]
+    with pytest.raises(regusc.CompileError) as e:
+        regusc.synth(env="karel", task="maze", sketch="import karel; turnleft(); ??")
+    assert e.value.diagnostics[0].code == "E0101"
