@@ -1,0 +1,113 @@
+"""ReGuS against a deep-RL baseline (the paper's Figs. 20 and 22): PPO on the same environments.
+
+For every task, `regusc.synth` runs with its defaults (within `--timeout`; the MiniGrid tasks
+other than the crossings need `regusc curriculum`, and are reported as synth finds them alone); the environment steps it used (skills
+applied, over all its runs) are PPO's training budget, capped at 2 million; Stable-Baselines3's
+PPO then trains on the task's Gymnasium environment (`regusc.gym`, one skill per action, the
+abstract state as observation) and both are measured on the same held-out seeds. The table goes
+to `bench/drl.md`.
+
+    pip install ./python stable-baselines3 gymnasium numpy
+    python bench/drl.py                          # every task of every domain
+    python bench/drl.py --tasks karel:maze minigrid:lockedRoom --episodes 200
+
+Not part of CI: PPO's budget is millions of steps per task.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+import regusc
+import regusc.gym as rg
+
+CAP = 2_000_000
+HELD_OUT = 100_000  # the first held-out seed, as `regusc synth` validates
+
+
+def tasks_of(spec: list[str] | None) -> list[tuple[str, str]]:
+    if not spec:
+        return [(env, task) for env in regusc.domains() for task in regusc.tasks(env)]
+    out = []
+    for s in spec:
+        env, _, task = s.partition(":")
+        if task not in regusc.tasks(env):
+            raise SystemExit(f"unknown task {s!r}: write ENV:TASK, e.g. karel:maze")
+        out.append((env, task))
+    return out
+
+
+def ppo_success(model, env_id: str, episodes: int) -> tuple[float, float]:
+    """PPO's greedy policy on the held-out seeds: success rate and mean return."""
+    env = rg.make(env_id)
+    wins, returns = 0, []
+    for k in range(episodes):
+        obs, _ = env.reset(seed=HELD_OUT + k)
+        total, done, info = 0.0, False, {}
+        while not done:
+            action, _ = model.predict(obs, deterministic=True)
+            obs, reward, terminated, truncated, info = env.step(int(action))
+            total += float(reward)
+            done = terminated or truncated
+        wins += bool(info.get("success"))
+        returns.append(total)
+    return wins / episodes, float(np.mean(returns))
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--tasks", nargs="*", help="ENV:TASK pairs (default: every task)")
+    ap.add_argument("--episodes", type=int, default=100, help="held-out episodes per method")
+    ap.add_argument("--cap", type=int, default=CAP, help="PPO's budget at most (env steps)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--timeout", type=float, default=600.0, help="synth's budget per task (s)")
+    ap.add_argument("--out", type=Path, default=Path(__file__).with_name("drl.md"))
+    a = ap.parse_args()
+
+    from stable_baselines3 import PPO  # imported late: `--help` works without it
+
+    rows = []
+    for env, task in tasks_of(a.tasks):
+        env_id = rg.env_id(env, task)
+        r = regusc.synth(env=env, task=task, seed=a.seed, timeout=a.timeout)
+        program = r.compile()
+        ev = program.eval(task, seeds=range(HELD_OUT, HELD_OUT + a.episodes))
+        budget = min(r.environment_steps, a.cap)
+        start = time.monotonic()
+        model = PPO("MlpPolicy", rg.make(env_id), seed=a.seed, verbose=0, device="cpu")
+        model.learn(total_timesteps=max(budget, 1))
+        ppo_wall = time.monotonic() - start
+        ppo_rate, ppo_return = ppo_success(model, env_id, a.episodes)
+        rows.append(
+            (env, task, r.environment_steps, r.wall_seconds, ev.success_rate, budget,
+             r.environment_steps > a.cap, ppo_wall, ppo_rate, ppo_return)
+        )
+        print(f"{env}/{task}: regusc {ev.success_rate:.1%} in {r.wall_seconds:.1f} s, "
+              f"PPO {ppo_rate:.1%} in {ppo_wall:.1f} s ({budget} steps)", flush=True)
+
+    lines = [
+        "# ReGuS against PPO (`python bench/drl.py`)",
+        "",
+        f"PPO (Stable-Baselines3, `MlpPolicy`, seed {a.seed}) trains for the environment steps "
+        f"`regusc synth` used, at most {a.cap:,}; both are measured on the held-out seeds "
+        f"{HELD_OUT}..{HELD_OUT + a.episodes}. A budget marked * is capped.",
+        "",
+        "| domain | task | regusc steps | regusc s | regusc success | PPO steps | PPO s | "
+        "PPO success | PPO mean return |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for env, task, steps, wall, rate, budget, capped, pwall, prate, pret in rows:
+        lines.append(
+            f"| {env} | {task} | {steps:,} | {wall:.1f} | {rate:.1%} | {budget:,}{'*' if capped else ''}"
+            f" | {pwall:.1f} | {prate:.1%} | {pret:.3f} |"
+        )
+    a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()
