@@ -16,6 +16,13 @@ while (not present(marker)) {
 """
 
 
+def test_the_package_docstring_examples_hold():
+    import doctest
+
+    failed, tried = doctest.testmod(regusc)
+    assert tried >= 3 and failed == 0
+
+
 def test_domains_and_tasks():
     assert regusc.domains() == ["karel", "minigrid", "highway", "fetch", "ant"]
     assert regusc.tasks("karel")[:2] == ["stairClimber", "fourCorners"]

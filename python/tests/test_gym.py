@@ -161,6 +161,7 @@ def test_render_ansi(env_id):
     assert isinstance(text, str) and text
     env.step(0)
     assert isinstance(env.render(), str)
+    check_env(env.unwrapped)
 
 
 @pytest.mark.parametrize(
