@@ -4,6 +4,25 @@ from collections.abc import Iterable, Sequence
 from os import PathLike
 from typing import Any, Literal, TypedDict, final
 
+__all__ = [
+    "CompileError",
+    "Diagnostic",
+    "Episode",
+    "EvalResult",
+    "Program",
+    "RunResult",
+    "SynthInterrupted",
+    "SynthResult",
+    "WorldError",
+    "__version__",
+    "check",
+    "compile",
+    "domains",
+    "synth",
+    "tasks",
+    "world",
+]
+
 __version__: str
 
 class CompileError(ValueError):
@@ -40,7 +59,7 @@ class Diagnostic:
     @property
     def is_error(self) -> bool: ...
 
-TerminatedBy = Literal["end", "return", "fuel", "goal", "failure", "limit", "cancelled", "annotation"]
+_TerminatedBy = Literal["end", "return", "fuel", "goal", "failure", "limit", "cancelled", "annotation"]
 
 @final
 class RunResult:
@@ -49,7 +68,7 @@ class RunResult:
     reward: float
     steps: int
     skills: int
-    terminated_by: TerminatedBy
+    terminated_by: _TerminatedBy
     success: bool
     task: str
     seed: int | None
@@ -64,7 +83,7 @@ class EvalResult:
     rewards: list[float]
     steps: list[int]
     skills: list[int]
-    terminated_by: list[TerminatedBy]
+    terminated_by: list[_TerminatedBy]
     successes: list[bool]
     mean_reward: float
     std_reward: float
@@ -101,14 +120,14 @@ class Program:
     ) -> EvalResult:
         """Run on every seed (default ``range(1000)``) in parallel, the GIL released."""
 
-class Holdout(TypedDict):
+class _Holdout(TypedDict):
     seeds: range
     counted: int
     mean_reward: float
     success_rate: float
     first_failure: int | None
 
-class CurvePoint(TypedDict):
+class _CurvePoint(TypedDict):
     round: int
     rollouts: int
     best: float
@@ -137,7 +156,7 @@ class SynthResult:
     @property
     def search_reward(self) -> float: ...
     @property
-    def holdout(self) -> Holdout | None: ...
+    def holdout(self) -> _Holdout | None: ...
     @property
     def success_rate(self) -> float | None: ...
     @property
@@ -155,7 +174,7 @@ class SynthResult:
     @property
     def cancelled(self) -> bool: ...
     @property
-    def curve(self) -> list[CurvePoint]: ...
+    def curve(self) -> list[_CurvePoint]: ...
     def to_dict(self) -> dict[str, Any]: ...
     def compile(self) -> Program: ...
 
@@ -163,7 +182,7 @@ class SynthResult:
 class Episode:
     """One task of one domain stepped a skill application at a time (``regusc.gym``'s core)."""
 
-    def __init__(self, env: str, task: str, *, render: bool = False) -> None: ...
+    def __new__(cls, env: str, task: str, *, render: bool = False) -> Episode: ...
     @property
     def env(self) -> str: ...
     @property
@@ -193,7 +212,7 @@ def check(
     env: str | None = None,
     *,
     name: str | None = None,
-    lib: Sequence[str | PathLike[str]] = (),
+    lib: Sequence[str | PathLike[str]] | None = None,
     sketch: bool = False,
 ) -> list[Diagnostic]:
     """Every diagnostic of a program, in source order."""
@@ -203,7 +222,7 @@ def compile(
     env: str | None = None,
     *,
     name: str | None = None,
-    lib: Sequence[str | PathLike[str]] = (),
+    lib: Sequence[str | PathLike[str]] | None = None,
     check_annotations: bool = False,
 ) -> Program:
     """A checked program; raises :class:`CompileError` on errors."""

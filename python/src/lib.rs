@@ -147,15 +147,15 @@ where
 /// Check a program and return every diagnostic (errors and warnings), in source order; an empty
 /// list means it compiles cleanly.
 #[pyfunction]
-#[pyo3(signature = (source, env=None, *, name=None, lib=Vec::new(), sketch=false))]
+#[pyo3(signature = (source, env=None, *, name=None, lib=None, sketch=false))]
 fn check(
     source: &str,
     env: Option<&str>,
     name: Option<String>,
-    lib: Vec<std::path::PathBuf>,
+    lib: Option<Vec<std::path::PathBuf>>,
     sketch: bool,
 ) -> PyResult<Vec<diag::Diagnostic>> {
-    let mut s = program::session(env, lib)?;
+    let mut s = program::session(env, lib.unwrap_or_default())?;
     s.options.sketch = sketch;
     let id = s.add_source(name.unwrap_or_else(|| "<string>".into()), source);
     let compiled = s.compile(id);

@@ -28,16 +28,16 @@ pub fn session(env: Option<&str>, lib: Vec<PathBuf>) -> PyResult<Session> {
 /// Compile a program; raise `CompileError` (with `.diagnostics`) if it has errors. Warnings stay
 /// on the program as `Program.warnings`.
 #[pyfunction]
-#[pyo3(signature = (source, env=None, *, name=None, lib=Vec::new(), check_annotations=false))]
+#[pyo3(signature = (source, env=None, *, name=None, lib=None, check_annotations=false))]
 pub fn compile(
     py: Python<'_>,
     source: &str,
     env: Option<&str>,
     name: Option<String>,
-    lib: Vec<PathBuf>,
+    lib: Option<Vec<PathBuf>>,
     check_annotations: bool,
 ) -> PyResult<Program> {
-    let mut s = session(env, lib)?;
+    let mut s = session(env, lib.unwrap_or_default())?;
     s.options.keep_annotations = check_annotations;
     let name = name.unwrap_or_else(|| "<string>".into());
     let id = s.add_source(name.clone(), source);

@@ -202,7 +202,7 @@ impl SynthResult {
     /// Compile `source` (it imports its domain).
     fn compile(&self, py: Python<'_>) -> PyResult<crate::program::Program> {
         let name = format!("{}.regus", self.task);
-        crate::program::compile(py, &self.source, None, Some(name), Vec::new(), false)
+        crate::program::compile(py, &self.source, None, Some(name), None, false)
     }
 
     fn __repr__(&self) -> String {
