@@ -304,6 +304,43 @@ pub struct Synthesis {
     pub timed_out: bool,
     /// True when the cancel flag stopped the search.
     pub cancelled: bool,
+    /// Every sketch the search completed, in order, over all rounds (for reports).
+    pub rollout_log: Vec<Rollout>,
+    /// Every round of search and held-out validation, in order (for reports).
+    pub round_log: Vec<Round>,
+}
+
+/// One sketch the search completed (a rollout), and what its completion reached.
+#[derive(Clone, Debug)]
+pub struct Rollout {
+    /// The round (1-based).
+    pub round: usize,
+    /// The sketch as ReGuS, holes as `??`.
+    pub sketch: String,
+    /// The best mean reward its completion reached on the round's search seeds.
+    pub reward: f64,
+    /// Whether its completion solved the round's search seeds.
+    pub solved: bool,
+    /// The search's counters and time after it.
+    pub counters: Counters,
+    pub elapsed: Duration,
+}
+
+/// One round: a search on `search_seeds`, then the validation of what it found.
+#[derive(Clone, Debug)]
+pub struct Round {
+    /// 1-based.
+    pub round: usize,
+    pub search_seeds: Vec<u64>,
+    /// Rollouts in this round.
+    pub rollouts: usize,
+    /// Whether the round's search found a program (for a maximizing search: its best one).
+    pub found: bool,
+    pub validation: Option<Validation>,
+    /// Whether this round's program became the result (it generalized best so far).
+    pub kept: bool,
+    /// The held-out seed that joined the search seeds for the next round.
+    pub joined: Option<u64>,
 }
 
 /// What the progress callback sees after every rollout.
@@ -564,6 +601,8 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         elapsed: Duration::ZERO,
         timed_out: false,
         cancelled: false,
+        rollout_log: Vec::new(),
+        round_log: Vec::new(),
     };
     let names = vocab.names();
     let establishes = vocab.establishes();
@@ -646,6 +685,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             &stop,
             started,
             &mut report,
+            &mut result.rollout_log,
         );
         let found = match found {
             None if cfg.params.maximize => {
@@ -666,7 +706,20 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         });
         result.rollouts += rollouts;
         result.counters = counters;
+        for r in &mut result.rollout_log[before..] {
+            r.round = round + 1;
+        }
+        let mut record = Round {
+            round: round + 1,
+            search_seeds: search_seeds.clone(),
+            rollouts,
+            found: found.is_some(),
+            validation: None,
+            kept: false,
+            joined: None,
+        };
         let Some(mut program) = found else {
+            result.round_log.push(record);
             if result.source.is_none() {
                 // Nothing solved the search seeds yet: keep the best partial program for the record.
                 result.search_seeds = search_seeds.clone();
@@ -710,12 +763,19 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             result.search_reward = if cfg.params.maximize { best } else { 1.0 };
             result.validation = Some(validation.clone());
         }
+        record.kept = better;
+        record.validation = Some(validation.clone());
         match validation.first_failure {
             Some(seed) if round + 1 < cfg.rounds && !stop.now() && !cfg.params.maximize => {
                 // Search again with the failing state among the search seeds.
+                record.joined = Some(seed);
+                result.round_log.push(record);
                 search_seeds.push(seed);
             }
-            _ => break,
+            _ => {
+                result.round_log.push(record);
+                break;
+            }
         }
     }
     result.cancelled = stop.cancelled();
@@ -813,7 +873,20 @@ fn search<D: Domain + Clone + Send + Sync>(
     stop: &Budget,
     started: Instant,
     progress: &mut dyn FnMut(&Progress),
+    log: &mut Vec<Rollout>,
 ) -> (Option<Solved>, f64, Option<Vec<Stmt>>, Elite, usize) {
+    let names = vocab.names();
+    let mut note = |sketch: &[Stmt], reward: f64, solved: bool, counters: &Counters| {
+        let text = names.source(sketch, false);
+        log.push(Rollout {
+            round: 0,
+            sketch: crate::fmt::format_source(&text).unwrap_or(text),
+            reward,
+            solved,
+            counters: *counters,
+            elapsed: started.elapsed(),
+        });
+    };
     let single = match cfg.strategy {
         _ if cfg.sketch.is_some() => cfg.sketch.clone().map(|s| (s, cfg.params)),
         Strategy::EnumR | Strategy::EnumS => Some((
@@ -831,7 +904,8 @@ fn search<D: Domain + Clone + Send + Sync>(
         _ => None,
     };
     if let Some((sketch, params)) = single {
-        let c = complete::complete(sketch, env, params, rng, counters, stop);
+        let c = complete::complete(sketch.clone(), env, params, rng, counters, stop);
+        note(&sketch, c.best, c.solution.is_some(), counters);
         progress(&Progress {
             round: 1,
             rollouts: 1,
@@ -891,7 +965,9 @@ fn search<D: Domain + Clone + Send + Sync>(
     // again this round (it is in the cache).
     if let Some(key) = first.filter(|_| cfg.rollouts > 0) {
         rollouts += 1;
-        let c = complete::complete(rollout_program(key), env, params, rng, counters, stop);
+        let program = rollout_program(key);
+        let c = complete::complete(program.clone(), env, params, rng, counters, stop);
+        note(&program, c.best, c.solution.is_some(), counters);
         if let Some(s) = c.solution {
             report(progress, rollouts, 1.0, counters, started);
             return (
@@ -939,6 +1015,7 @@ fn search<D: Domain + Clone + Send + Sync>(
                     best_program: bp,
                     elite: e,
                 } = complete::complete(program.clone(), env, params, rng, counters, stop);
+                note(&program, b, solution.is_some(), counters);
                 elite.merge(e);
                 if b > best || best_program.is_none() {
                     best = best.max(b);
