@@ -4,6 +4,13 @@
 use super::Progress;
 use std::fmt::Write;
 
+/// The x-axis of a plot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axis {
+    EnvSteps,
+    Programs,
+}
+
 /// One point per rollout.
 #[derive(Clone, Debug, Default)]
 pub struct Curve {
@@ -54,6 +61,15 @@ impl Curve {
     /// A step plot of the best reward against environment steps; each round (a seed joined the
     /// search seeds) starts a new segment, marked by a dashed line. `title` goes on top.
     pub fn to_svg(&self, title: &str) -> String {
+        self.to_svg_against(title, Axis::EnvSteps)
+    }
+
+    /// The same plot against `axis`.
+    pub fn to_svg_against(&self, title: &str, axis: Axis) -> String {
+        let at = |p: &Progress| match axis {
+            Axis::EnvSteps => p.counters.env_steps,
+            Axis::Programs => p.counters.programs,
+        };
         const W: f64 = 640.0;
         const H: f64 = 360.0;
         const LEFT: f64 = 64.0;
@@ -62,13 +78,7 @@ impl Curve {
         const BOTTOM: f64 = 48.0;
         let pw = W - LEFT - RIGHT;
         let ph = H - TOP - BOTTOM;
-        let max_steps = self
-            .points
-            .iter()
-            .map(|p| p.counters.env_steps)
-            .max()
-            .unwrap_or(0)
-            .max(1) as f64;
+        let max_steps = self.points.iter().map(at).max().unwrap_or(0).max(1) as f64;
         let (lo, hi) = self.points.iter().fold((0.0f64, 1.0f64), |(lo, hi), p| {
             (lo.min(p.best), hi.max(p.best))
         });
@@ -107,20 +117,24 @@ impl Curve {
         let _ = writeln!(
             s,
             r##"<line x1="{LEFT}" y1="{TOP}" x2="{LEFT}" y2="{yb}" stroke="#000"/><line x1="{LEFT}" y1="{yb}" x2="{xr}" y2="{yb}" stroke="#000"/>
-<text x="{xm}" y="{yl}" text-anchor="middle">environment steps</text>
+<text x="{xm}" y="{yl}" text-anchor="middle">{label}</text>
 <text x="16" y="{ym}" text-anchor="middle" transform="rotate(-90 16 {ym})">best mean reward on the search seeds</text>"##,
             yb = TOP + ph,
             xr = LEFT + pw,
             xm = LEFT + pw / 2.0,
             yl = H - 10.0,
-            ym = TOP + ph / 2.0
+            ym = TOP + ph / 2.0,
+            label = match axis {
+                Axis::EnvSteps => "environment steps",
+                Axis::Programs => "programs evaluated",
+            }
         );
         // One step line per round.
         let mut round = 0;
         let mut path = String::new();
         let mut last_y = y(0.0);
         for p in &self.points {
-            let (px, py) = (x(p.counters.env_steps), y(p.best));
+            let (px, py) = (x(at(p)), y(p.best));
             if p.round != round {
                 flush(&mut s, &mut path);
                 if round != 0 {
@@ -142,7 +156,7 @@ impl Curve {
             let _ = writeln!(
                 s,
                 r##"<circle cx="{:.1}" cy="{last_y:.1}" r="3" fill="#1f6feb"/>"##,
-                x(p.counters.env_steps)
+                x(at(p))
             );
         }
         s.push_str("</svg>\n");
