@@ -44,6 +44,9 @@ where
     fn ascii_frames(&self, colour: bool) -> Vec<String>;
     /// The recorded run (or its last state) as SVG.
     fn svg(&self, animate: bool) -> String;
+    /// The animation `svg(true)` draws: its number of frames and the seconds from one to the
+    /// next (frame `k` shows at `k` times that), for players that seek in it.
+    fn svg_timing(&self) -> (usize, f64);
 
     /// The initial state of search seed `seed` of `task` (the highway search mixes densities).
     fn synth_start(task: Self::Task, seed: u64) -> Self {

@@ -62,4 +62,10 @@ impl Env for ant::Ant {
     fn svg(&self, animate: bool) -> String {
         ant::render::svg(self, self.frames(), animate)
     }
+    fn svg_timing(&self) -> (usize, f64) {
+        (
+            self.frames().len(),
+            ant::render::frame_seconds(self.frames().len()),
+        )
+    }
 }

@@ -134,6 +134,15 @@ const SCALE: f64 = 24.0;
 /// Seconds of animation per recorded frame (a move is 0.05 s: the animation runs 2.5 times faster).
 const FRAME_S: f64 = 0.02;
 
+/// Seconds between two of `n` frames in the animated SVG (the trajectory takes `n * FRAME_S`).
+pub fn frame_seconds(n: usize) -> f64 {
+    if n > 1 {
+        n as f64 * FRAME_S / (n - 1) as f64
+    } else {
+        FRAME_S
+    }
+}
+
 /// A standalone SVG document of the episode. Without `animate` it shows the last state (the
 /// probes coloured green where they read clear); with `animate` the robot follows the recorded
 /// trajectory, its heading and probes turning with it, and holds the last frame for a second.

@@ -61,4 +61,7 @@ impl Env for fetch::Fetch {
             fetch::render::svg(&[self.frame()], table, self.bumps(), false)
         }
     }
+    fn svg_timing(&self) -> (usize, f64) {
+        (self.frames().len(), fetch::render::STEP_SECONDS)
+    }
 }

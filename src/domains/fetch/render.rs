@@ -12,7 +12,7 @@ const X: (f64, f64) = (0.95, 2.15);
 const Y: (f64, f64) = (0.25, 1.25);
 const Z: (f64, f64) = (0.3, 1.0);
 /// Seconds per step in the animation (the env's 40 ms, slowed down 5×).
-const STEP_SECONDS: f64 = 0.2;
+pub const STEP_SECONDS: f64 = 0.2;
 
 /// A terminal summary of a frame.
 pub fn ascii(f: &Frame) -> String {

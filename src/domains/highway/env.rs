@@ -70,4 +70,7 @@ impl Env for highway::Highway {
             highway::render::svg(&[self.frame()], false)
         }
     }
+    fn svg_timing(&self) -> (usize, f64) {
+        (self.frames().len(), highway::render::FRAME_SECONDS)
+    }
 }

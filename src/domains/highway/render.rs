@@ -51,6 +51,9 @@ const SCALE: f64 = 5.0;
 /// A standalone SVG document: the road around the ego and every vehicle. Without `animate` it shows
 /// the last frame; with `animate` it plays all frames (0.2 s of driving each) at real speed, the
 /// camera following the ego, holding the last frame for a second.
+/// Seconds between two frames in the animated SVG.
+pub const FRAME_SECONDS: f64 = 0.2;
+
 pub fn svg(frames: &[Frame], animate: bool) -> String {
     let Some(last) = frames.last() else {
         return r#"<svg xmlns="http://www.w3.org/2000/svg" width="0" height="0"/>"#.to_string()
@@ -82,10 +85,10 @@ pub fn svg(frames: &[Frame], animate: bool) -> String {
         );
     }
     let n = shown.len();
-    let dur = n as f64 * 0.2 + 1.0;
+    let dur = n as f64 * FRAME_SECONDS + 1.0;
     let key_times = || {
         let mut t: Vec<String> = (0..n)
-            .map(|k| format!("{:.5}", k as f64 * 0.2 / dur))
+            .map(|k| format!("{:.5}", k as f64 * FRAME_SECONDS / dur))
             .collect();
         t.push("1".into());
         t.join(";")

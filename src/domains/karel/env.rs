@@ -61,6 +61,12 @@ impl Env for karel::Karel {
             karel::render::svg(&[self.world()], false)
         }
     }
+    fn svg_timing(&self) -> (usize, f64) {
+        (
+            self.frames().len(),
+            karel::render::frame_seconds(self.frames().len()),
+        )
+    }
     fn synth_config(task: karel::Task) -> crate::synth::Config {
         karel::synth::config(task)
     }

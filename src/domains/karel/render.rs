@@ -134,6 +134,16 @@ fn fmt_time(t: f64) -> String {
     }
 }
 
+/// Seconds between two of `n` frames in the animated SVG: 0.3 s, faster for runs of more than
+/// 200 frames (about a minute in all).
+pub fn frame_seconds(n: usize) -> f64 {
+    if n <= 200 {
+        0.3
+    } else {
+        60.0 / n as f64
+    }
+}
+
 /// A standalone SVG document. Without `animate` it shows the last frame; with `animate` it plays all
 /// frames in a loop (SMIL: discrete keyframes of the hero's position and facing, and of each cell's
 /// walls and markers), about 0.3 s per frame (faster for long runs, at most about a minute in all),
@@ -181,7 +191,7 @@ pub fn svg(frames: &[World], animate: bool) -> String {
     out.push_str("</g>\n");
 
     let n = frames.len();
-    let dt = if n <= 200 { 0.3 } else { 60.0 / n as f64 };
+    let dt = frame_seconds(n);
     let dur = n as f64 * dt + 1.0;
     let key = |i: usize| fmt_time(i as f64 * dt / dur);
     let dur_s = fmt_time(dur);

@@ -64,4 +64,10 @@ impl Env for minigrid::MiniGrid {
             minigrid::render::svg(&[self.world()], false)
         }
     }
+    fn svg_timing(&self) -> (usize, f64) {
+        (
+            self.frames().len(),
+            minigrid::render::frame_seconds(self.frames().len()),
+        )
+    }
 }
