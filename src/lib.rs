@@ -53,6 +53,7 @@ pub mod eval;
 pub mod fmt;
 pub mod ir;
 pub mod lsp;
+pub mod report;
 pub mod resolve;
 pub mod session;
 pub mod span;

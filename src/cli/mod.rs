@@ -35,6 +35,7 @@ mod convert;
 mod curriculum;
 pub(crate) mod env;
 mod lsp;
+mod report;
 mod run;
 mod synth;
 mod world;

@@ -67,6 +67,14 @@ pub struct EvalArgs {
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Write one self-contained HTML page: the program, the success rate, the reward histogram,
+    /// why runs ended, every episode worst first, and a player for the worst and a sample.
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
+    /// With `--report`: how many episodes it draws and animates (the worst half, then an even
+    /// sample of the rest).
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub report_episodes: usize,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -528,6 +536,48 @@ where
     });
     let judge = D::new(task);
     let stats = Stats::of(&outcomes, |o| judge.success(o.reward, o.terminated_by));
+    if let Some(path) = &a.report {
+        let start = |i: usize, record: bool| {
+            let mut k = D::new(task);
+            k.set_recording(record);
+            match &starts[i] {
+                Start::Seed(seed) => k.reset_seed(*seed),
+                Start::World(w) => k.reset_state(&worlds[*w].0),
+            }
+            k
+        };
+        let runs = super::report::runs::<D>(task, &outcomes, |i| match &starts[i] {
+            Start::Seed(seed) => (
+                format!("seed {seed}"),
+                format!("--seed {seed}"),
+                crate::report::Set::Eval,
+            ),
+            Start::World(w) => {
+                let name = s.map.name(worlds[*w].1).to_string();
+                (
+                    name.clone(),
+                    format!("--world {name}"),
+                    crate::report::Set::Eval,
+                )
+            }
+        });
+        let chosen = crate::report::choose(&runs, a.report_episodes);
+        let shown = pool.install(|| super::report::pictures::<D>(&program, &chosen, &start));
+        let page = crate::report::Page {
+            kind: "eval",
+            command: super::report::command_line(),
+            info: D::domain_info(),
+            task: D::task_name(task).to_string(),
+            program: std::fs::read_to_string(&a.file).unwrap_or_default(),
+            program_file: a.file.display().to_string(),
+            synth: None,
+            runs,
+            shown,
+        };
+        if let Err(code) = super::report::write(ctx, path, &page) {
+            return code;
+        }
+    }
     match a.format {
         Format::Json => {
             let results: Vec<serde_json::Value> = starts

@@ -158,6 +158,15 @@ pub struct SynthArgs {
     /// Large; for seeing why a search does not find what it should.
     #[arg(long, value_name = "FILE")]
     pub search_log: Option<PathBuf>,
+    /// Write one self-contained HTML page: the program with its annotations, the learning curve,
+    /// the sketches tried, the rounds of validation, and the episodes on the search seeds and the
+    /// held-out seeds with a player.
+    #[arg(long, value_name = "FILE.html")]
+    pub report: Option<PathBuf>,
+    /// With `--report`: how many episodes it draws and animates (the search seeds, the worst
+    /// held-out ones, a sample).
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub report_episodes: usize,
     /// Widen the written annotations over every seed the program was run on, held-out ones
     /// included (the artifact's `execute_and_update`), so that `run --check-annotations` holds
     /// there; otherwise they are the conditions the search inferred.
@@ -429,6 +438,19 @@ where
             return 1;
         }
     }
+    if let Some(path) = &a.report {
+        let page = SynthReport {
+            a: &a,
+            task,
+            result: &result,
+            curve: &curve,
+            text: &text,
+            cfg: &cfg,
+        };
+        if let Err(code) = page.write::<D>(ctx, path) {
+            return code;
+        }
+    }
     if let Some(path) = &a.out {
         if let Err(e) = std::fs::write(path, &text) {
             print_plain(
@@ -490,6 +512,95 @@ where
         130
     } else {
         u8::from(result.source.is_none())
+    }
+}
+
+/// What `--report` reads of a synthesis.
+struct SynthReport<'a, T> {
+    a: &'a SynthArgs,
+    task: T,
+    result: &'a Synthesis,
+    curve: &'a Curve,
+    text: &'a str,
+    cfg: &'a Config,
+}
+
+impl<T: Copy + Send + Sync> SynthReport<'_, T> {
+    /// The page: the program's episodes on the search seeds (as the search built them) and on the
+    /// held-out seeds (as validation ran them), and what the search did.
+    fn write<D: Env<Task = T> + Sync>(&self, ctx: &Ctx, path: &std::path::Path) -> Result<(), u8>
+    where
+        D::State: Clone + Send + Sync,
+    {
+        let (task, r, info) = (self.task, self.result, D::domain_info());
+        let search = r.search_seeds.clone();
+        let held: Vec<u64> = self
+            .cfg
+            .holdout_range()
+            .filter(|s| !search.contains(s))
+            .collect();
+        let seed = |i: usize| -> (u64, bool) {
+            match search.get(i) {
+                Some(s) => (*s, true),
+                None => (held[i - search.len()], false),
+            }
+        };
+        let start = |i: usize, record: bool| {
+            let (s, searched) = seed(i);
+            let mut k = if searched {
+                D::synth_start(task, s)
+            } else {
+                D::new(task)
+            };
+            k.set_recording(record);
+            k.reset_seed(s);
+            k
+        };
+        let source = r.source.as_ref().or(r.best_source.as_ref());
+        let program = source.and_then(|src| {
+            let mut s = Session::with_env(info.name);
+            let id = s.add_source("<synthesized>", src);
+            s.compile(id).program
+        });
+        let (runs, shown) = match &program {
+            Some(p) => {
+                let n = search.len() + held.len();
+                let outcomes = super::report::outcomes::<D>(p, n, &start);
+                let runs = super::report::runs::<D>(task, &outcomes, |i| {
+                    let (s, searched) = seed(i);
+                    let set = if searched {
+                        crate::report::Set::Search
+                    } else {
+                        crate::report::Set::HeldOut
+                    };
+                    (format!("seed {s}"), format!("--seed {s}"), set)
+                });
+                let chosen = crate::report::choose(&runs, self.a.report_episodes);
+                let shown = super::report::pictures::<D>(p, &chosen, &start);
+                (runs, shown)
+            }
+            None => (Vec::new(), Vec::new()),
+        };
+        let page = crate::report::Page {
+            kind: "synth",
+            command: super::report::command_line(),
+            info,
+            task: D::task_name(task).to_string(),
+            program: self.text.to_string(),
+            program_file: self
+                .a
+                .out
+                .as_ref()
+                .map_or_else(|| "PROGRAM.regus".to_string(), |p| p.display().to_string()),
+            synth: Some(crate::report::SynthPart {
+                result: r,
+                curve: self.curve,
+                maximize: self.cfg.params.maximize,
+            }),
+            runs,
+            shown,
+        };
+        super::report::write(ctx, path, &page)
     }
 }
 
