@@ -15,5 +15,6 @@ mod highway;
 mod library;
 mod limits;
 mod lsp;
+mod report;
 mod support;
 mod synth;
