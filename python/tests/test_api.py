@@ -208,3 +208,30 @@ def test_keyboard_interrupt_stops_a_long_eval(programs):
     finally:
         timer.cancel()
     assert time.monotonic() - start < 15
+
+
+def test_eval_releases_the_gil(programs):
+    import threading
+    import time
+
+    p = regusc.compile(read(programs / "highway/highway.regus"), env="highway")
+    start = time.monotonic()
+    p.eval("highway", seeds=range(40))
+    per_seed = (time.monotonic() - start) / 40
+    seeds = range(max(40, int(1.0 / per_seed)))  # about a second of work
+    started = threading.Event()
+    out = []
+
+    def work():
+        started.set()
+        out.append(p.eval("highway", seeds=seeds))
+
+    t = threading.Thread(target=work)
+    t.start()
+    started.wait()
+    count = 0
+    while t.is_alive():
+        count += 1  # Python runs here only while the evaluation does not hold the GIL
+    t.join()
+    assert out and out[0].episodes == len(seeds)
+    assert count > 10_000
