@@ -22,6 +22,8 @@ Importing this module registers ``regusc/<Domain>-<task>-v0`` for every task of 
   ``success``;
 - ``reset(seed=n)`` starts from the seeded initial state ``n``, the state ``regusc run --seed n``
   starts from; without a seed, the next one is drawn from the environment's ``np_random``;
+  ``reset(options={"world": text})`` starts from a world file's text (``regusc.world`` writes
+  one), a ``regusc.WorldError`` if it does not load or fit the task;
 - ``render_mode="ansi"`` draws the state as ``regusc run --render`` does; ``"rgb_array"``
   rasterizes the domain's SVG picture (``regusc run --svg``) as an ``(H, W, 3)`` ``uint8``
   array, without its text captions.
@@ -86,6 +88,11 @@ class ReGuSEnv(gymnasium.Env[np.ndarray, np.int64]):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
+        world = (options or {}).get("world")
+        if world is not None:
+            bits, info = self._episode.reset(0, world=world)
+            self._started = True
+            return self._observation(bits), info
         if seed is not None:
             if seed < 0:
                 raise ValueError(f"seed must be 0 or more, not {seed}")

@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 use regusc::cli::env::Env;
 use regusc::domain::{Id, Termination};
 use regusc::ir::{Args, MAX_ARGS};
+use regusc::span::SourceMap;
 use std::sync::Mutex;
 
 /// What a step reports besides the observation.
@@ -25,6 +26,8 @@ struct Step {
 /// One domain's episode behind a trait object, so that the Python class has one type.
 trait Core: Send {
     fn reset(&mut self, seed: u64);
+    /// Start from a world file's text; `Err` is its diagnostic, placed in the returned map.
+    fn reset_world(&mut self, text: &str) -> Result<(), (SourceMap, regusc::diag::Diagnostic)>;
     fn observe(&self) -> Vec<u8>;
     fn step(&mut self, action: usize) -> Step;
     fn status(&self) -> Option<Termination>;
@@ -35,8 +38,12 @@ trait Core: Send {
     fn svg(&self) -> String;
 }
 
-struct Live<D> {
+struct Live<D: Env>
+where
+    D::State: Clone + Send + Sync,
+{
     d: D,
+    task: D::Task,
     instances: Vec<(Id, Args)>,
     actions: Vec<(Id, Args)>,
 }
@@ -47,6 +54,22 @@ where
 {
     fn reset(&mut self, seed: u64) {
         self.d.reset_seed(seed);
+    }
+    fn reset_world(&mut self, text: &str) -> Result<(), (SourceMap, regusc::diag::Diagnostic)> {
+        let mut map = SourceMap::new();
+        let id = map.add("<world>", text);
+        let parsed = D::parse_world(text, id).and_then(|(w, spans)| {
+            // The world must fit this environment's task (a `task` line naming another is an
+            // error, as `regusc run --task` makes it).
+            D::world_task(&w, &spans, Some(self.task), None).map(|_| w)
+        });
+        match parsed {
+            Ok(w) => {
+                self.d.reset_state(&w);
+                Ok(())
+            }
+            Err(d) => Err((map, d)),
+        }
     }
     fn observe(&self) -> Vec<u8> {
         let mut buf = [0; MAX_ARGS];
@@ -117,6 +140,7 @@ where
     d.set_recording(render);
     let live = Live {
         d,
+        task: t,
         instances: vocab.instances.clone(),
         actions: vocab.actions.iter().map(|a| (a.skill, a.args)).collect(),
     };
@@ -180,15 +204,27 @@ impl Episode {
         self.actions.clone()
     }
 
-    /// Start the episode from the seeded initial state; returns the observation (a `bytes` of
-    /// 0/1, one per predicate instance) and the info dict.
+    /// Start the episode from the seeded initial state `seed`, or from `world`, a world file's
+    /// text (a `WorldError` if it does not load or fit the task); returns the observation (a
+    /// `bytes` of 0/1, one per predicate instance) and the info dict.
+    #[pyo3(signature = (seed, *, world=None))]
     fn reset<'py>(
         &self,
         py: Python<'py>,
         seed: u64,
+        world: Option<&str>,
     ) -> PyResult<(Vec<u8>, Bound<'py, pyo3::types::PyDict>)> {
         let mut core = self.lock()?;
-        core.reset(seed);
+        match world {
+            None => core.reset(seed),
+            Some(text) => core.reset_world(text).map_err(|(map, d)| {
+                crate::diag::error_with::<crate::WorldError>(
+                    py,
+                    "the world does not load",
+                    vec![crate::diag::convert(&map, &d)],
+                )
+            })?,
+        }
         let initial = core.initial_reward();
         *self
             .total

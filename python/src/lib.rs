@@ -10,6 +10,9 @@
 //! `WorldError`; an unknown domain, task or option value a `ValueError` that says what exists;
 //! nothing the caller passes makes Rust panic.
 
+// As in the library: diagnostics are large, and returned only on the error path.
+#![allow(clippy::result_large_err)]
+
 use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
 use pyo3::prelude::*;
 use regusc::domain::DomainInfo;

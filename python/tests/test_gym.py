@@ -179,3 +179,29 @@ def test_render_rgb_array(env_id):
     # Something is drawn: not a blank white page.
     assert (frame < 250).any()
     check_env(env.unwrapped)
+
+
+def test_reset_from_a_world_file_equals_the_seeded_reset():
+    env = rg.make("regusc/MiniGrid-lockedRoom-v0")
+    u = env.unwrapped
+    for seed in (1, 7):
+        text = regusc.world("minigrid", "lockedRoom", seed)
+        a, _ = env.reset(options={"world": text})
+        steps_a = [env.step(k)[:4] for k in (0, 1, 0, 2, 0)]
+        b, _ = env.reset(seed=seed)
+        steps_b = [env.step(k)[:4] for k in (0, 1, 0, 2, 0)]
+        assert a.tolist() == b.tolist()
+        assert [(o.tolist(), r, t, tr) for o, r, t, tr in steps_a] == [
+            (o.tolist(), r, t, tr) for o, r, t, tr in steps_b
+        ]
+    assert len(u.action_names) == env.action_space.n
+
+
+def test_a_world_that_does_not_load_or_fit_is_a_world_error():
+    env = rg.make("regusc/Karel-maze-v0")
+    with pytest.raises(regusc.WorldError) as e:
+        env.reset(options={"world": "no such directive\n"})
+    assert e.value.diagnostics[0].is_error and e.value.diagnostics[0].line == 1
+    # A world of another task.
+    with pytest.raises(regusc.WorldError):
+        env.reset(options={"world": regusc.world("karel", "cleanHouse", 0)})
