@@ -359,6 +359,9 @@ where
     let task = D::task_from_name(task_name).ok_or_else(|| unknown_task(info, task_name))?;
     let mut cfg = D::synth_config(task);
     cfg.seed = seed;
+    // As `regusc synth` does by default: the written annotations are widened over every seed the
+    // program ran on unless `widen=False` asks for the conditions the search inferred.
+    cfg.widen = true;
     cfg.timeout = timeout.map(Duration::from_secs_f64);
     let (sketch, threads) = apply(&mut cfg, options)?;
     let vocab = vocabulary(info)?;

@@ -113,3 +113,12 @@ def test_a_sketch_the_synthesizer_cannot_complete_is_a_compile_error():
     with pytest.raises(regusc.CompileError) as e:
         regusc.synth(env="karel", task="maze", sketch="import karel; turnleft(); ??")
     assert e.value.diagnostics[0].code == "E0101"
+
+
+def test_annotations_are_widened_by_default_so_they_hold_on_unseen_seeds():
+    r = regusc.synth(env="karel", task="maze")
+    p = regusc.compile(r.source, name="maze.regus", check_annotations=True)
+    e = p.eval(seeds=range(200_000, 200_200))
+    assert "annotation" not in e.terminated_by and e.success_rate == 1.0
+    narrow = regusc.synth(env="karel", task="maze", widen=False)
+    assert body(narrow.source) != body(r.source)  # the inferred conditions are narrower
