@@ -10,9 +10,11 @@ use crate::report::{self, Animation, Page, Run, Shown};
 use rayon::prelude::*;
 use std::path::Path;
 
-/// The animations a page holds at most, in bytes of SVG; episodes past it show their initial
-/// state only.
-pub(super) const ANIMATION_BUDGET: usize = 4_000_000;
+/// The pictures a page holds at most, in bytes of SVG: an episode past it shows its initial state
+/// only, and one whose initial state does not fit either is left out of the gallery.
+pub(super) const PICTURE_BUDGET: usize = 4_000_000;
+/// Episodes drawn at most, whatever `--report-episodes` says.
+pub(super) const MAX_SHOWN: usize = 200;
 
 /// Builds the environment of episode `i`, recording its frames or not.
 pub(super) type Start<'a, D> = dyn Fn(usize, bool) -> D + Sync + 'a;
@@ -28,8 +30,8 @@ where
         .collect()
 }
 
-/// The pictures of the episodes `chosen`: each one's initial state, and its run animated, within
-/// [`ANIMATION_BUDGET`] (in the order chosen).
+/// The pictures of the episodes `chosen` (the first [`MAX_SHOWN`]): each one's initial state, and
+/// its run animated, within [`PICTURE_BUDGET`] (in the order chosen).
 pub(super) fn pictures<D: Env>(
     program: &Program,
     chosen: &[usize],
@@ -38,6 +40,7 @@ pub(super) fn pictures<D: Env>(
 where
     D::State: Clone + Send + Sync,
 {
+    let chosen = &chosen[..chosen.len().min(MAX_SHOWN)];
     let drawn: Vec<(String, Animation)> = chosen
         .par_iter()
         .map(|&i| {
@@ -56,22 +59,24 @@ where
             )
         })
         .collect();
-    let mut left = ANIMATION_BUDGET;
-    chosen
-        .iter()
-        .zip(drawn)
-        .map(|(&run, (initial, a))| {
-            let fits = a.svg.len() <= left;
-            if fits {
-                left -= a.svg.len();
-            }
-            Shown {
-                run,
-                initial,
-                animation: fits.then_some(a),
-            }
-        })
-        .collect()
+    let mut left = PICTURE_BUDGET;
+    let mut shown = Vec::new();
+    for (&run, (initial, a)) in chosen.iter().zip(drawn) {
+        if initial.len() > left {
+            break;
+        }
+        left -= initial.len();
+        let fits = a.svg.len() <= left;
+        if fits {
+            left -= a.svg.len();
+        }
+        shown.push(Shown {
+            run,
+            initial,
+            animation: fits.then_some(a),
+        });
+    }
+    shown
 }
 
 /// The figures of each episode, for the page.

@@ -72,7 +72,7 @@ pub struct EvalArgs {
     #[arg(long, value_name = "FILE.html")]
     pub report: Option<PathBuf>,
     /// With `--report`: how many episodes it draws and animates (the worst half, then an even
-    /// sample of the rest).
+    /// sample of the rest; at most 200, and 4 MB of pictures).
     #[arg(long, value_name = "N", default_value_t = 16)]
     pub report_episodes: usize,
     #[arg(long, value_enum, default_value_t = Format::Human)]

@@ -164,7 +164,7 @@ pub struct SynthArgs {
     #[arg(long, value_name = "FILE.html")]
     pub report: Option<PathBuf>,
     /// With `--report`: how many episodes it draws and animates (the search seeds, the worst
-    /// held-out ones, a sample).
+    /// held-out ones, a sample; at most 200, and 4 MB of pictures).
     #[arg(long, value_name = "N", default_value_t = 16)]
     pub report_episodes: usize,
     /// Widen the written annotations over every seed the program was run on, held-out ones

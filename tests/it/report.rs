@@ -220,6 +220,25 @@ fn a_thousand_seed_eval_report_is_bounded_and_worst_first() {
     ));
     let html = std::fs::read_to_string(&small).expect("the report");
     assert_eq!(html.matches("<template id=\"anim-").count(), 3);
+    // Many more on request: at most 200, within 4 MB of pictures.
+    let big = d.join("big.html");
+    ok(&regusc(
+        &[
+            &args[..],
+            &[
+                "--report",
+                big.to_str().expect("utf-8"),
+                "--report-episodes",
+                "100000",
+            ],
+        ]
+        .concat(),
+    ));
+    let html = std::fs::read_to_string(&big).expect("the report");
+    let drawn = html.matches("<template id=\"anim-").count();
+    assert!((16..=200).contains(&drawn), "{drawn} episodes drawn");
+    assert!(html.len() < 5_000_000, "{} bytes", html.len());
+    assert_self_contained(&html);
 }
 
 fn regusc_root() -> PathBuf {
