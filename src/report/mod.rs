@@ -559,7 +559,11 @@ fn episodes(out: &mut String, p: &Page<'_>) {
             if r.success { "ok" } else { "fail" },
             rank + 1,
             escape(&r.label),
-            r.set.name(),
+            if r.set == Set::Eval {
+                "eval"
+            } else {
+                r.set.name()
+            },
             r.reward,
             reward_text(r.reward),
             r.steps,
@@ -577,10 +581,15 @@ fn episodes(out: &mut String, p: &Page<'_>) {
     }
     let _ = write!(
         out,
-        r#"<p class="note">Any episode plays with <code>regusc run {} --env {} --task {} --seed N --svg run.svg --animate</code>.</p></section>"#,
+        r#"<p class="note">Any episode plays with <code>regusc run {} --env {} --task {} {} --svg run.svg --animate</code>.</p></section>"#,
         escape(&p.program_file),
         p.info.name,
-        escape(&p.task)
+        escape(&p.task),
+        if p.runs.iter().any(|r| r.start.starts_with("--world")) {
+            "--world FILE"
+        } else {
+            "--seed N"
+        }
     );
 }
 
