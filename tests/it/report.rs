@@ -363,3 +363,32 @@ fn a_report_that_cannot_be_written_is_e0503() {
         assert!(err.contains("hint:"), "{err}");
     }
 }
+
+/// A report is a function of its inputs: the same page with one worker thread or two (but for
+/// the command line it names).
+#[test]
+fn an_eval_report_does_not_depend_on_the_thread_count() {
+    let d = scratch("threads");
+    let page = |threads: &str| {
+        let path = d.join(format!("t{threads}.html"));
+        ok(&regusc(&[
+            "eval",
+            "programs/karel/topOff.leftwall.regus",
+            "--env",
+            "karel",
+            "--seeds",
+            "0..200",
+            "--threads",
+            threads,
+            "--report",
+            path.to_str().expect("utf-8"),
+        ]));
+        let html = std::fs::read_to_string(&path).expect("the report");
+        let cmd = html.find("<code class=\"cmd\">").expect("command");
+        let end = cmd + html[cmd..].find("</code>").expect("closed");
+        format!("{}{}", &html[..cmd], &html[end..])
+    };
+    let (one, two) = (page("1"), page("2"));
+    assert!(one.contains("<template id=\"anim-15\""));
+    assert!(one == two, "the pages differ with the thread count");
+}
