@@ -503,12 +503,16 @@ fn episodes(out: &mut String, p: &Page<'_>) {
                 p.program_file, p.info.name, p.task, r.start
             );
             let label = format!(
-                "{}: reward {}, {} steps, ended by {}{}",
+                "{}: reward {}, {} steps, ended by {} ·{}",
                 r.label,
                 reward_text(r.reward),
                 r.steps,
                 r.terminated_by,
-                if r.success { "" } else { " (failure)" }
+                if r.success {
+                    " ✓ success"
+                } else {
+                    " ✗ no success"
+                }
             );
             match &sh.animation {
                 Some(a) => {
