@@ -109,7 +109,11 @@ where
 
 /// The command line as typed, without the binary's path: `regusc eval ...`.
 pub(super) fn command_line() -> String {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    // `args_os`: a path that is not UTF-8 is shown lossily, never a panic.
+    let args: Vec<String> = std::env::args_os()
+        .skip(1)
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
     let quoted: Vec<String> = args
         .iter()
         .map(|a| {

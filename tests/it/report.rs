@@ -392,3 +392,22 @@ fn an_eval_report_does_not_depend_on_the_thread_count() {
     assert!(one.contains("<template id=\"anim-15\""));
     assert!(one == two, "the pages differ with the thread count");
 }
+
+/// A report path that is not UTF-8 is written like any other (the page shows it lossily).
+#[cfg(unix)]
+#[test]
+fn a_report_path_need_not_be_utf8() {
+    use std::os::unix::ffi::OsStrExt;
+    let d = scratch("non-utf8");
+    let page = d.join(std::ffi::OsStr::from_bytes(b"r\xff.html"));
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_regusc"))
+        .args(["eval", "programs/karel/maze.regus", "--env", "karel"])
+        .args(["--seeds", "0..2", "--report"])
+        .arg(&page)
+        .current_dir(crate::support::root())
+        .output()
+        .expect("binary runs");
+    ok(&o);
+    let html = std::fs::read_to_string(&page).expect("the report");
+    assert!(html.contains("r\u{fffd}.html"));
+}
