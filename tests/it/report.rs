@@ -220,6 +220,25 @@ fn a_thousand_seed_eval_report_is_bounded_and_worst_first() {
     ));
     let html = std::fs::read_to_string(&small).expect("the report");
     assert_eq!(html.matches("<template id=\"anim-").count(), 3);
+    // Many more on request: at most 200, within 4 MB of pictures.
+    let big = d.join("big.html");
+    ok(&regusc(
+        &[
+            &args[..],
+            &[
+                "--report",
+                big.to_str().expect("utf-8"),
+                "--report-episodes",
+                "100000",
+            ],
+        ]
+        .concat(),
+    ));
+    let html = std::fs::read_to_string(&big).expect("the report");
+    let drawn = html.matches("<template id=\"anim-").count();
+    assert!((16..=200).contains(&drawn), "{drawn} episodes drawn");
+    assert!(html.len() < 5_000_000, "{} bytes", html.len());
+    assert_self_contained(&html);
 }
 
 fn regusc_root() -> PathBuf {
@@ -343,4 +362,52 @@ fn a_report_that_cannot_be_written_is_e0503() {
         assert!(err.contains("error[E0503]: cannot write"), "{err}");
         assert!(err.contains("hint:"), "{err}");
     }
+}
+
+/// A report is a function of its inputs: the same page with one worker thread or two (but for
+/// the command line it names).
+#[test]
+fn an_eval_report_does_not_depend_on_the_thread_count() {
+    let d = scratch("threads");
+    let page = |threads: &str| {
+        let path = d.join(format!("t{threads}.html"));
+        ok(&regusc(&[
+            "eval",
+            "programs/karel/topOff.leftwall.regus",
+            "--env",
+            "karel",
+            "--seeds",
+            "0..200",
+            "--threads",
+            threads,
+            "--report",
+            path.to_str().expect("utf-8"),
+        ]));
+        let html = std::fs::read_to_string(&path).expect("the report");
+        let cmd = html.find("<code class=\"cmd\">").expect("command");
+        let end = cmd + html[cmd..].find("</code>").expect("closed");
+        format!("{}{}", &html[..cmd], &html[end..])
+    };
+    let (one, two) = (page("1"), page("2"));
+    assert!(one.contains("<template id=\"anim-15\""));
+    assert!(one == two, "the pages differ with the thread count");
+}
+
+/// A report path that is not UTF-8 is written like any other (the page shows it lossily).
+#[cfg(unix)]
+#[test]
+fn a_report_path_need_not_be_utf8() {
+    use std::os::unix::ffi::OsStrExt;
+    let d = scratch("non-utf8");
+    let page = d.join(std::ffi::OsStr::from_bytes(b"r\xff.html"));
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_regusc"))
+        .args(["eval", "programs/karel/maze.regus", "--env", "karel"])
+        .args(["--seeds", "0..2", "--report"])
+        .arg(&page)
+        .current_dir(crate::support::root())
+        .output()
+        .expect("binary runs");
+    ok(&o);
+    let html = std::fs::read_to_string(&page).expect("the report");
+    assert!(html.contains("r\u{fffd}.html"));
 }
