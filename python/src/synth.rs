@@ -37,6 +37,10 @@ const OPTIONS: &[&str] = &[
     "keep_loop_exits",
     "resume",
     "widen",
+    "branch_before_ifs",
+    "select",
+    "elite",
+    "horizons",
     "strategy",
     "sketch",
     "threads",
@@ -301,6 +305,18 @@ fn apply(
             "keep_loop_exits" => p.keep_loop_exits = get(&key, &v, b)?,
             "resume" => p.resume = get(&key, &v, b)?,
             "widen" => cfg.widen = get(&key, &v, b)?,
+            "branch_before_ifs" => p.branch_before_ifs = get(&key, &v, b)?,
+            "select" => cfg.select = get(&key, &v, n)?,
+            "elite" => p.elite = get(&key, &v, n)?,
+            "horizons" => {
+                let h: Vec<u64> = get(&key, &v, "a list of positive ints")?;
+                if h.contains(&0) {
+                    return Err(PyValueError::new_err(
+                        "horizons must be positive numbers of skills",
+                    ));
+                }
+                cfg.horizons = h;
+            }
             "strategy" => cfg.strategy = strategy(&get::<String>(&key, &v, "a str")?)?,
             "sketch" => sketch = Some(get::<String>(&key, &v, "the source of a sketch")?),
             "threads" => {

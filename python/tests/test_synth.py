@@ -122,3 +122,17 @@ def test_annotations_are_widened_by_default_so_they_hold_on_unseen_seeds():
     assert "annotation" not in e.terminated_by and e.success_rate == 1.0
     narrow = regusc.synth(env="karel", task="maze", widen=False)
     assert body(narrow.source) != body(r.source)  # the inferred conditions are narrower
+
+
+def test_selection_and_horizon_options():
+    base = dict(env="highway", task="highway", max_env_steps=20000, holdout=50)
+    chosen = regusc.synth(**base)
+    artifact = regusc.synth(**base, select=0)
+    # The same search either way; selection only picks among its best programs afterwards.
+    assert chosen.programs_evaluated == artifact.programs_evaluated
+    assert "selection seeds 200000..200200" in chosen.source
+    assert "selection seeds" not in artifact.source
+    staged = regusc.synth(**base, horizons=[10, 20], elite=4, branch_before_ifs=True)
+    assert staged.programs_evaluated > 0
+    with pytest.raises(ValueError):
+        regusc.synth(**base, horizons=[0])
