@@ -626,34 +626,18 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
     let first = sel["first_mean_reward"].as_f64().expect("first mean");
     assert!(chosen >= first, "{chosen} < {first}");
     assert!(sel["rank"].as_u64().expect("rank") < sel["candidates"].as_u64().expect("n"));
-    let on_selection = regusc(&[
-        "eval",
-        &file,
-        "--env",
-        "highway",
-        "--task",
-        "highway",
-        "--seeds",
-        "200000..200200",
-        "--format",
-        "json",
-    ]);
-    let s: serde_json::Value = serde_json::from_slice(&on_selection.stdout).expect("json");
-    let m = s["mean_reward"].as_f64().expect("mean");
+    let eval = |seeds: &str| -> serde_json::Value {
+        let out = regusc(&[
+            "eval", &file, "--env", "highway", "--task", "highway", "--seeds", seeds, "--format",
+            "json",
+        ]);
+        serde_json::from_slice(&out.stdout).expect("json")
+    };
+    let m = eval("200000..200200")["mean_reward"]
+        .as_f64()
+        .expect("mean");
     assert!((m - chosen).abs() < 1e-9, "{m} vs {chosen}");
-    let eval = regusc(&[
-        "eval",
-        &file,
-        "--env",
-        "highway",
-        "--task",
-        "highway",
-        "--seeds",
-        "100000..100100",
-        "--format",
-        "json",
-    ]);
-    let e: serde_json::Value = serde_json::from_slice(&eval.stdout).expect("json");
+    let e = eval("100000..100100");
     // The same runs, summed in another order.
     let (a, b) = (
         v["holdout"]["mean_reward"].as_f64(),

@@ -13,9 +13,9 @@
 //!   not join the search (every program crashes somewhere in dense traffic).
 //! - Not the artifact's: the result is chosen among the 32 best complete programs on the search
 //!   seeds by their mean on 200 selection seeds of the task (`Config::select`). Six stochastic
-//!   seeds rank programs poorly: on search seeds 0..4 the best program there averages 4.3, 0.8,
-//!   3.2 and 0.5 on the selection seeds, the chosen one 6.8, 4.7, 5.8 and 4.4 (held-out: 5.7, 3.1,
-//!   4.4 and 3.9 instead of 3.9, 0.9, 3.0 and 0.5).
+//!   seeds rank programs poorly. Held-out means (dense, 100000..101000) for search seeds 0..5:
+//!   without selection 3.9, 3.2, 2.2, 0.2, 6.5, 3.5 (mean 3.2); with it 5.7, 3.1, 4.4, 3.9, 6.6,
+//!   3.3 (mean 4.5): better on four seeds, within noise (0.1–0.2 lower) on seeds 1 and 5.
 //! - Not the artifact's either: no horizon curriculum by default. `--horizons 10,20` runs the
 //!   artifact's (a program must drive 10, then 20 skills without a crash on every search seed
 //!   before the full 30); it commits the search to the first program that survives, often one that
