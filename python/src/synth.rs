@@ -7,6 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyRange};
 use regusc::cli::env::Env;
 use regusc::session::Session;
+use regusc::synth::rules::Shape;
 use regusc::synth::{self as search, Config, Strategy, Synthesis};
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -38,6 +39,7 @@ const OPTIONS: &[&str] = &[
     "resume",
     "widen",
     "branch_before_ifs",
+    "branch_loops",
     "select",
     "elite",
     "horizons",
@@ -306,6 +308,7 @@ fn apply(
             "resume" => p.resume = get(&key, &v, b)?,
             "widen" => cfg.widen = get(&key, &v, b)?,
             "branch_before_ifs" => p.branch_before_ifs = get(&key, &v, b)?,
+            "branch_loops" => p.branch_shape = Shape::looping(get(&key, &v, b)?),
             "select" => cfg.select = get(&key, &v, n)?,
             "elite" => p.elite = get(&key, &v, n)?,
             "horizons" => {

@@ -103,6 +103,9 @@ struct Step {
     /// Conditionals on demand may also go before the `if`s that precede the call (the
     /// artifact's case 1; default false).
     branch_before_ifs: Option<bool>,
+    /// Conditionals on demand open a loop on their condition, `if (ℓ) { a; while (ℓ) { ?? } ?? }`
+    /// (the artifact's Ant completer; the domain's default otherwise).
+    branch_loops: Option<bool>,
     /// Later uses the solution must serve too (the artifact's post-conditions): the lifted skill,
     /// called on `object`, must end facing it (or at `task`'s goal) on `seeds` of `task`, never
     /// out of fuel.
@@ -428,6 +431,9 @@ where
         }
         if let Some(on) = step.branch_before_ifs {
             cfg.params.branch_before_ifs = on;
+        }
+        if let Some(on) = step.branch_loops {
+            cfg.params.branch_shape = crate::synth::rules::Shape::looping(on);
         }
         if !step.also.is_empty() {
             let Some(lift) = step.lift.as_ref() else {

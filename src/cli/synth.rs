@@ -126,6 +126,10 @@ pub struct SynthArgs {
     /// up to the enclosing loop body: the artifact's case 1 (default false; true for highway).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub branch_before_ifs: Option<bool>,
+    /// ACTION-LAZYBRANCH opens `if (ℓ) { a; while (ℓ) { ?? } ?? }` instead of `if (ℓ) { a; ?? }`:
+    /// the artifact's Ant completer (default false; true for ant).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub branch_loops: Option<bool>,
     /// The horizon curriculum: comma-separated skill counts the search drives first, each
     /// program surviving that long on every search seed before the next (default for highway:
     /// the artifact's 10,20 before its fuel of 30; `--horizons ""` for none).
@@ -301,6 +305,9 @@ where
     params.resume = !a.no_resume;
     if let Some(on) = a.branch_before_ifs {
         params.branch_before_ifs = on;
+    }
+    if let Some(on) = a.branch_loops {
+        params.branch_shape = crate::synth::rules::Shape::looping(on);
     }
     if let Some(n) = a.elite {
         params.elite = n;

@@ -67,6 +67,10 @@ pub struct Params {
     /// ACTION-LAZYBRANCH may also put the branch before the run of `if`s that precedes the call,
     /// up to the enclosing loop body (the artifact's case 1), so that it can merge further on.
     pub branch_before_ifs: bool,
+    /// The shape of the branches ACTION-LAZYBRANCH opens ([`rules::Shape`]): plain
+    /// `if (ℓ) { a; ?? }` (the default), or the artifact's Ant completer's
+    /// `if (ℓ) { a; while (ℓ) { ?? } ?? }`.
+    pub branch_shape: rules::Shape,
     /// A sub-goal counts only where a statement outside every loop reaches it, so that the
     /// program's parts run one after the other, as the paper's doorKey program does (a loop that
     /// reached it would go on where the next part should begin). Off: the artifact's way.
@@ -114,6 +118,7 @@ impl Default for Params {
             stage_pops: None,
             subgoal_top_level: false,
             branch_before_ifs: false,
+            branch_shape: rules::Shape::Plain,
             keep_loop_exits: false,
             maximize: false,
             elite: 0,
@@ -901,9 +906,17 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     let actions = self.actions(None, Some((&c.prog, path)), rng);
                     for at in rules::lazybranch_points(&c.prog, path) {
                         out.extend(
-                            rules::action_lazybranch_at(&c.prog, path, &at, *state, n, &actions)
-                                .into_iter()
-                                .map(|p| (p, c.search, false)),
+                            rules::action_lazybranch_at(
+                                &c.prog,
+                                path,
+                                &at,
+                                *state,
+                                n,
+                                &actions,
+                                self.params.branch_shape,
+                            )
+                            .into_iter()
+                            .map(|p| (p, c.search, false)),
                         );
                     }
                 }
@@ -1044,7 +1057,14 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         let n = self.env.table.instances.len();
         let mut out: Vec<Vec<Stmt>> = rules::if_erase(prog, path, state, n).into_iter().collect();
         let actions = self.actions(None, Some((prog, path)), rng);
-        out.extend(rules::action_lazybranch(prog, path, state, n, &actions));
+        out.extend(rules::action_lazybranch(
+            prog,
+            path,
+            state,
+            n,
+            &actions,
+            self.params.branch_shape,
+        ));
         out
     }
 }

@@ -37,22 +37,51 @@ pub fn branch_literals(pre: Abs, state: u64, n: usize) -> Vec<Lit> {
         .collect()
 }
 
+/// What a branch opened by ACTION-LAZYBRANCH looks like.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Shape {
+    /// `if (ℓ) { a; ?? }`, the hole a [`HoleKind::Branch`] that ends only through IF-MERGE (the
+    /// paper's rule, and the artifact's Karel, MiniGrid, Highway and Fetch completers).
+    #[default]
+    Plain,
+    /// `if (ℓ) { a; while (ℓ) { ?? } ?? }`, and `if (ℓ) { while (ℓ) { ?? } ?? }` once per
+    /// literal: the branch goes on doing what it started for as long as its condition holds.
+    /// This is the artifact's Ant completer (`search_karel_new_while.py`, whose `get_specific_if`
+    /// builds every new branch so; the AntU log's candidates have this shape). Both holes are
+    /// block holes: the loop's body closes as any loop body does, the hole after the loop may
+    /// close at once, so the branch needs no merge point.
+    Loop,
+}
+
+impl Shape {
+    /// [`Shape::Loop`] when `on`, else [`Shape::Plain`].
+    pub fn looping(on: bool) -> Shape {
+        if on {
+            Shape::Loop
+        } else {
+            Shape::Plain
+        }
+    }
+}
+
 /// ACTION-LAZYBRANCH: before the call at `path`, `if (ℓ) { a; ?? }` for every literal ℓ of
 /// [`branch_literals`] and every action `a` in `actions` other than the call's own (that one is
-/// IF-ERASE). The branch's hole is a [`HoleKind::Branch`]: it ends only through IF-MERGE.
+/// IF-ERASE). The branch's hole is a [`HoleKind::Branch`]: it ends only through IF-MERGE. With
+/// [`Shape::Loop`], the branches have that shape instead.
 pub fn action_lazybranch(
     prog: &[Stmt],
     path: &Path,
     state: u64,
     n: usize,
     actions: &[u16],
+    shape: Shape,
 ) -> Vec<Vec<Stmt>> {
     let mut base = prog.to_vec();
     let Some(Stmt::Act { action: at, .. }) = prog::stmt_at(&mut base, path).cloned() else {
         return Vec::new();
     };
     let others: Vec<u16> = actions.iter().copied().filter(|&a| a != at).collect();
-    action_lazybranch_at(prog, path, path, state, n, &others)
+    action_lazybranch_at(prog, path, path, state, n, &others, shape)
 }
 
 /// Where else ACTION-LAZYBRANCH may put the branch for the call at `path` (the artifact's case 1:
@@ -93,7 +122,7 @@ pub fn lazybranch_points(prog: &[Stmt], path: &Path) -> Vec<Path> {
 
 /// ACTION-LAZYBRANCH at the place `at` (the call's own, or one of [`lazybranch_points`]):
 /// `if (ℓ) { a; ?? }` for every literal ℓ of the breakpoint at the call on `path` and every
-/// action `a` of `actions`.
+/// action `a` of `actions`, in the given [`Shape`].
 pub fn action_lazybranch_at(
     prog: &[Stmt],
     path: &Path,
@@ -101,28 +130,47 @@ pub fn action_lazybranch_at(
     state: u64,
     n: usize,
     actions: &[u16],
+    shape: Shape,
 ) -> Vec<Vec<Stmt>> {
     let mut base = prog.to_vec();
     let Some(Stmt::Act { pre, .. }) = prog::stmt_at(&mut base, path).cloned() else {
         return Vec::new();
     };
+    let call = |a: u16| Stmt::Act {
+        action: a,
+        pre: Abs::BOTTOM,
+        post: Abs::BOTTOM,
+    };
     let mut out = Vec::new();
     for lit in branch_literals(pre, state, n) {
-        for &a in actions {
+        // `while (ℓ) { ?? } ??`: how a branch of the loop shape goes on after its first call.
+        let goes_on = || {
+            vec![
+                Stmt::While {
+                    cond: lit,
+                    body: vec![Stmt::Hole(HoleKind::Block)],
+                },
+                Stmt::Hole(HoleKind::Block),
+            ]
+        };
+        let mut bodies: Vec<Vec<Stmt>> = actions
+            .iter()
+            .map(|&a| match shape {
+                Shape::Plain => vec![call(a), Stmt::Hole(HoleKind::Branch)],
+                Shape::Loop => std::iter::once(call(a)).chain(goes_on()).collect(),
+            })
+            .collect();
+        if shape == Shape::Loop {
+            bodies.push(goes_on());
+        }
+        for then in bodies {
             let mut child = prog.to_vec();
             if let Some((block, i)) = prog::block_at(&mut child, at) {
                 block.insert(
                     i,
                     Stmt::If {
                         cond: lit,
-                        then: vec![
-                            Stmt::Act {
-                                action: a,
-                                pre: Abs::BOTTOM,
-                                post: Abs::BOTTOM,
-                            },
-                            Stmt::Hole(HoleKind::Branch),
-                        ],
+                        then,
                         otherwise: Vec::new(),
                     },
                 );
@@ -250,10 +298,72 @@ mod tests {
                 post: general,
             },
         ];
-        let kids = action_lazybranch_at(&prog, &vec![(1, 0)], &vec![(0, 0)], 0b01, 2, &[2]);
+        let kids = action_lazybranch_at(
+            &prog,
+            &vec![(1, 0)],
+            &vec![(0, 0)],
+            0b01,
+            2,
+            &[2],
+            Shape::Plain,
+        );
         assert_eq!(kids.len(), 1);
         assert!(matches!(&kids[0][0], Stmt::If { cond, then, .. }
             if cond.inst == 0 && !cond.negated && then.len() == 2));
+    }
+
+    #[test]
+    fn a_loop_shaped_branch_goes_on_while_its_condition_holds() {
+        // `move` (action 0) met state 0b01 where its precondition says p0 is false.
+        let prog = vec![Stmt::Act {
+            action: 0,
+            pre: Abs::of_state(0b00, 2),
+            post: Abs::BOTTOM,
+        }];
+        let at = vec![(0, 0)];
+        let kids = action_lazybranch(&prog, &at, 0b01, 2, &[2, 0, 1], Shape::Loop);
+        // One literal (p0), the two other actions and the branch that starts with the loop.
+        assert_eq!(kids.len(), 3);
+        let lit = Lit {
+            inst: 0,
+            negated: false,
+        };
+        let goes_on = vec![
+            Stmt::While {
+                cond: lit,
+                body: vec![Stmt::Hole(HoleKind::Block)],
+            },
+            Stmt::Hole(HoleKind::Block),
+        ];
+        let call = |a| Stmt::Act {
+            action: a,
+            pre: Abs::BOTTOM,
+            post: Abs::BOTTOM,
+        };
+        let then: Vec<Vec<Stmt>> = kids
+            .iter()
+            .map(|k| match &k[0] {
+                Stmt::If {
+                    cond,
+                    then,
+                    otherwise,
+                } if *cond == lit && otherwise.is_empty() => then.clone(),
+                other => panic!("not a branch on p0: {other:?}"),
+            })
+            .collect();
+        let with = |a| {
+            std::iter::once(call(a))
+                .chain(goes_on.clone())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(then, vec![with(2), with(1), goes_on.clone()]);
+        // The call itself stays after the branch.
+        assert!(kids.iter().all(|k| k.len() == 2 && k[1] == prog[0]));
+        // The plain shape: `if (p0) { a; ?? }`, the hole one that only IF-MERGE ends.
+        let plain = action_lazybranch(&prog, &at, 0b01, 2, &[2, 0, 1], Shape::Plain);
+        assert_eq!(plain.len(), 2);
+        assert!(plain.iter().all(|k| matches!(&k[0], Stmt::If { then, .. }
+            if then.len() == 2 && then[1] == Stmt::Hole(HoleKind::Branch))));
     }
 
     #[test]

@@ -129,7 +129,7 @@ fn action_lazybranch_inserts_an_if_before_the_call_fig_13() {
         }]
     );
     let all: Vec<u16> = (0..v.actions.len() as u16).collect();
-    let children = rules::action_lazybranch(&p, &path, state, n, &all);
+    let children = rules::action_lazybranch(&p, &path, state, n, &all, rules::Shape::Plain);
     // One child per skill other than `move` itself (that one is IF-ERASE).
     assert_eq!(children.len(), v.actions.len() - 1);
     let put = children
@@ -175,7 +175,15 @@ fn fig14(v: &Vocabulary) -> (Vec<Stmt>, Vec<(u16, u8)>) {
         panic!("no breakpoint")
     };
     let put = action(v, "put(marker)");
-    let mut p = rules::action_lazybranch(&p, &path, state, v.instances.len(), &[put]).remove(0);
+    let mut p = rules::action_lazybranch(
+        &p,
+        &path,
+        state,
+        v.instances.len(),
+        &[put],
+        rules::Shape::Plain,
+    )
+    .remove(0);
     if let Stmt::While { body, .. } = &mut p[0] {
         if let Stmt::If { then, .. } = &mut body[0] {
             then.insert(1, act(action(v, "turnLeft()")));
