@@ -40,6 +40,7 @@ const OPTIONS: &[&str] = &[
     "widen",
     "branch_before_ifs",
     "branch_loops",
+    "merge_after_branch",
     "select",
     "elite",
     "horizons",
@@ -308,6 +309,7 @@ fn apply(
             "resume" => p.resume = get(&key, &v, b)?,
             "widen" => cfg.widen = get(&key, &v, b)?,
             "branch_before_ifs" => p.branch_before_ifs = get(&key, &v, b)?,
+            "merge_after_branch" => p.merge_after_branch = get(&key, &v, b)?,
             "branch_loops" => p.branch_shape = Shape::looping(get(&key, &v, b)?),
             "select" => cfg.select = get(&key, &v, n)?,
             "elite" => p.elite = get(&key, &v, n)?,
@@ -383,7 +385,10 @@ where
     cfg.widen = true;
     cfg.timeout = timeout.map(Duration::from_secs_f64);
     let (sketch, threads) = apply(&mut cfg, options)?;
-    let vocab = vocabulary(info)?;
+    let mut vocab = vocabulary(info)?;
+    if let Some(narrow) = cfg.vocabulary {
+        vocab = narrow.narrow(&vocab).map_err(PyValueError::new_err)?;
+    }
     if let Some(text) = sketch {
         cfg.sketch = Some(sketch_of(py, info.name, &text, &vocab)?);
     }

@@ -130,6 +130,10 @@ pub struct SynthArgs {
     /// the artifact's Ant completer (default false; true for ant).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub branch_loops: Option<bool>,
+    /// IF-MERGE may also join a branch with the call right after its enclosing branch (default
+    /// false; true for fetch).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub merge_after_branch: Option<bool>,
     /// The horizon curriculum: comma-separated skill counts the search drives first, each
     /// program surviving that long on every search seed before the next (default for highway:
     /// the artifact's 10,20 before its fuel of 30; `--horizons ""` for none).
@@ -261,6 +265,16 @@ where
         return 1;
     };
     let vocab = Vocabulary::new(&decls, info);
+    let vocab = match D::synth_config(task).vocabulary {
+        None => vocab,
+        Some(narrow) => match narrow.narrow(&vocab) {
+            Ok(v) => v,
+            Err(e) => {
+                err!("internal error: the task's vocabulary: {e}");
+                return 1;
+            }
+        },
+    };
     let sketch = match &a.sketch {
         None => None,
         Some(path) => {
@@ -305,6 +319,9 @@ where
     params.resume = !a.no_resume;
     if let Some(on) = a.branch_before_ifs {
         params.branch_before_ifs = on;
+    }
+    if let Some(on) = a.merge_after_branch {
+        params.merge_after_branch = on;
     }
     if let Some(on) = a.branch_loops {
         params.branch_shape = crate::synth::rules::Shape::looping(on);
@@ -375,6 +392,7 @@ where
             .horizons
             .clone()
             .map_or_else(|| defaults.horizons.clone(), |h| h.0),
+        vocabulary: defaults.vocabulary,
     };
     let make = |seed: u64| D::synth_start(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {

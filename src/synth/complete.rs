@@ -71,6 +71,11 @@ pub struct Params {
     /// `if (ℓ) { a; ?? }` (the default), or the artifact's Ant completer's
     /// `if (ℓ) { a; while (ℓ) { ?? } ?? }`.
     pub branch_shape: rules::Shape,
+    /// IF-MERGE may also join a branch with the call right after the enclosing branch, when
+    /// the branch's own block has no merge point (`rules::if_merge`'s `beyond`): the effect of
+    /// the hidden copies of the merged call the artifact's case 2 leaves at the end of both sides
+    /// of an `IF … ELSE`. Off by default (measured on Fetch only).
+    pub merge_after_branch: bool,
     /// A sub-goal counts only where a statement outside every loop reaches it, so that the
     /// program's parts run one after the other, as the paper's doorKey program does (a loop that
     /// reached it would go on where the next part should begin). Off: the artifact's way.
@@ -119,6 +124,7 @@ impl Default for Params {
             subgoal_top_level: false,
             branch_before_ifs: false,
             branch_shape: rules::Shape::Plain,
+            merge_after_branch: false,
             keep_loop_exits: false,
             maximize: false,
             elite: 0,
@@ -597,7 +603,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                         ..
                     } = &stop
                     {
-                        if let Some(merged) = rules::if_merge(&prog, path) {
+                        if let Some(merged) =
+                            rules::if_merge(&prog, path, self.params.merge_after_branch)
+                        {
                             pending.push((merged, search));
                             continue;
                         }

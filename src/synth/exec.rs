@@ -490,7 +490,10 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                 if self.mode != Mode::Forced {
                     let after = self.table.state(self.domain);
                     rules::action_hoare(pre, post, before, after, self.table.instances.len());
-                    if self.table.unobserved != 0 {
+                    if a.unconditioned {
+                        pre.forget(u64::MAX);
+                        post.forget(u64::MAX);
+                    } else if self.table.unobserved != 0 {
                         pre.forget(self.table.unobserved);
                         post.forget(self.table.unobserved);
                     }

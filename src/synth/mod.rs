@@ -124,6 +124,32 @@ pub struct Config {
     /// a program counts once it survives that long on every search seed (highway: the
     /// artifact's 10 and 20 before its 30). Empty: none.
     pub horizons: Vec<u64>,
+    /// The task's vocabulary when it is narrower than the domain's: the predicate instances and
+    /// actions the search may use, as written (`atGoal(block)`, `idle()`). `None`: all of them.
+    /// The artifact's Fetch pick-and-place searches over the block's predicates and skills
+    /// alone; the domain also declares the hook's.
+    pub vocabulary: Option<TaskVocabulary>,
+}
+
+/// Predicate instances and actions of a task's search, as written.
+#[derive(Clone, Copy, Debug)]
+pub struct TaskVocabulary {
+    pub predicates: &'static [&'static str],
+    pub actions: &'static [&'static str],
+    /// Those of `actions` whose conditions stay `true` ([`prog::Action::unconditioned`]).
+    pub unconditioned: &'static [&'static str],
+}
+
+impl TaskVocabulary {
+    /// `full` narrowed to these names.
+    pub fn narrow(&self, full: &Vocabulary) -> Result<Vocabulary, String> {
+        let own = |names: &[&str]| names.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let mut v = full.restrict(&own(self.predicates), &own(self.actions))?;
+        for a in v.actions.iter_mut() {
+            a.unconditioned = self.unconditioned.contains(&a.text.as_str());
+        }
+        Ok(v)
+    }
 }
 
 impl Config {
@@ -177,6 +203,7 @@ impl Default for Config {
             select: 0,
             select_start: 200_000,
             horizons: Vec::new(),
+            vocabulary: None,
         }
     }
 }
@@ -393,6 +420,7 @@ impl Vocabulary {
                 text,
                 name,
                 call: None,
+                unconditioned: false,
             });
         }
         let mut v = Vocabulary {
@@ -505,6 +533,7 @@ impl Vocabulary {
             text,
             name,
             call: Some(prog::Callee(std::sync::Arc::new(program))),
+            unconditioned: false,
         });
     }
 

@@ -156,6 +156,10 @@ pub struct Action {
     pub name: String,
     /// For a procedure call: the compiled call, run by the interpreter as one action.
     pub call: Option<Callee>,
+    /// Its pre- and postcondition are never inferred but stay `true`: it admits every state
+    /// (never a breakpoint) and every branch's call of it merges with the main path's. The
+    /// artifact's Fetch `idle` (`expand_actions` gives every `idle` it inserts all-DNC states).
+    pub unconditioned: bool,
 }
 
 /// A compiled call of a library procedure (`get(key);` with its module imported), which the

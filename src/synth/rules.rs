@@ -197,9 +197,11 @@ pub fn if_erase(prog: &[Stmt], path: &Path, state: u64, n: usize) -> Option<Vec<
 /// IF-MERGE: the branch whose open end is at `hole` ends in a skill call `s`; find the first later
 /// call of the same skill on the main path whose postcondition `s`'s implies. Then the branch
 /// closes there: `if (b) { S1 } else { S2 before the merge point }`, the merged call (its
-/// precondition joined with `s`'s), the rest. `None` is IF-MERGE-FAIL: no merge point, so the
-/// branch may not end here.
-pub fn if_merge(prog: &[Stmt], hole: &Path) -> Option<Vec<Stmt>> {
+/// precondition joined with `s`'s), the rest. With `beyond`, where the block has no merge point
+/// and is itself a branch, the main path goes on after it ([`after_block`]): if the call there is
+/// a merge point, the whole rest of the block becomes the `else`. `None` is IF-MERGE-FAIL: no merge point, so
+/// the branch may not end here.
+pub fn if_merge(prog: &[Stmt], hole: &Path, beyond: bool) -> Option<Vec<Stmt>> {
     let (_, if_path) = hole.split_last()?;
     let mut out = prog.to_vec();
     let (block, if_index) = prog::block_at(&mut out, if_path)?;
@@ -219,11 +221,33 @@ pub fn if_merge(prog: &[Stmt], hole: &Path) -> Option<Vec<Stmt>> {
         Stmt::Act { action, pre, post } => (*action, *pre, *post),
         _ => return None,
     };
-    let rest = &block[if_index + 1..];
-    let j = rest.iter().position(|s| match s {
+    let merges = |s: &Stmt| match s {
         Stmt::Act { action, post, .. } => *action == last_action && last_post.implies(*post),
         _ => false,
-    })?;
+    };
+    let rest = &block[if_index + 1..];
+    let Some(j) = rest.iter().position(merges) else {
+        // No merge point in the block: the main path goes on after the enclosing `if`s.
+        if !beyond {
+            return None;
+        }
+        let after = after_block(prog, if_path)?;
+        let mut probe = prog.to_vec();
+        if !prog::stmt_at(&mut probe, &after).is_some_and(|s| merges(s)) {
+            return None;
+        }
+        then.pop();
+        let otherwise = block.split_off(if_index + 1);
+        block[if_index] = Stmt::If {
+            cond,
+            then,
+            otherwise,
+        };
+        if let Some(Stmt::Act { pre, .. }) = prog::stmt_at(&mut out, &after) {
+            *pre = pre.join(last_pre);
+        }
+        return Some(out);
+    };
     then.pop();
     let mut tail: Vec<Stmt> = block.split_off(if_index + 1);
     let otherwise: Vec<Stmt> = tail.drain(..j).collect();
@@ -237,6 +261,32 @@ pub fn if_merge(prog: &[Stmt], hole: &Path) -> Option<Vec<Stmt>> {
     };
     block.extend(tail);
     Some(out)
+}
+
+/// Where the main path goes on after the block that holds the statement at `at`, when that block
+/// is a branch: the statement after the enclosing `if`, or, if that `if` ends its own block
+/// (a branch too), after the `if` enclosing it, and so on. `None` at the top level or at the end
+/// of a loop's body (the path goes back to the loop's condition). The artifact gets the same
+/// effect from the hidden copy of the merged call (`HIDE_ACTION`) that case 2 leaves at the end
+/// of both sides of a new `IF … ELSE`: a later branch in one of them can merge with it.
+fn after_block(prog: &[Stmt], at: &[(u16, u8)]) -> Option<Path> {
+    let mut probe = prog.to_vec();
+    let mut at = at.to_vec();
+    loop {
+        let (_, outer) = at.split_last()?;
+        let (&(k, _), _) = outer.split_last()?;
+        if !matches!(prog::stmt_at(&mut probe, outer), Some(Stmt::If { .. })) {
+            return None;
+        }
+        let mut next = outer.to_vec();
+        if let Some(last) = next.last_mut() {
+            *last = (k + 1, 0);
+        }
+        if prog::stmt_at(&mut probe, &next).is_some() {
+            return Some(next);
+        }
+        at = outer.to_vec();
+    }
 }
 
 #[cfg(test)]
@@ -390,7 +440,7 @@ mod tests {
             act(0, general),
             act(4, general),
         ];
-        let merged = if_merge(&prog, &vec![(0, 0), (3, 0)]).expect("a merge point");
+        let merged = if_merge(&prog, &vec![(0, 0), (3, 0)], false).expect("a merge point");
         assert_eq!(
             merged,
             vec![
@@ -406,6 +456,67 @@ mod tests {
     }
 
     #[test]
+    fn a_branch_may_merge_after_its_enclosing_branch() {
+        let general = Abs {
+            bottom: false,
+            known: 0,
+            value: 0,
+        };
+        let inner = Lit {
+            inst: 1,
+            negated: false,
+        };
+        // if (not p0) { if (p1) { turnLeft; idle; ?? } move } else { turnRight } idle
+        let prog = |outer_loop: bool| {
+            let then = vec![
+                Stmt::If {
+                    cond: inner,
+                    then: vec![
+                        act(2, general),
+                        act(4, general),
+                        Stmt::Hole(HoleKind::Branch),
+                    ],
+                    otherwise: vec![],
+                },
+                act(0, general),
+            ];
+            let outer = if outer_loop {
+                Stmt::While {
+                    cond: COND,
+                    body: then,
+                }
+            } else {
+                Stmt::If {
+                    cond: COND,
+                    then,
+                    otherwise: vec![act(3, general)],
+                }
+            };
+            vec![outer, act(4, general)]
+        };
+        let hole = vec![(0, 0), (0, 0), (2, 0)];
+        assert_eq!(if_merge(&prog(false), &hole, false), None);
+        let merged = if_merge(&prog(false), &hole, true).expect("`idle` after the branch");
+        assert_eq!(
+            merged,
+            vec![
+                Stmt::If {
+                    cond: COND,
+                    then: vec![Stmt::If {
+                        cond: inner,
+                        then: vec![act(2, general)],
+                        otherwise: vec![act(0, general)],
+                    }],
+                    otherwise: vec![act(3, general)],
+                },
+                act(4, general),
+            ]
+        );
+        // After a loop's body the path goes back to the loop's condition: no merge there.
+        assert_eq!(if_merge(&prog(true), &hole, true), None);
+    }
+
+    #[test]
     fn no_merge_without_an_implied_postcondition() {
         let a = Abs::of_state(0b10, 2);
         let b = Abs::of_state(0b01, 2);
@@ -417,7 +528,7 @@ mod tests {
             },
             act(0, b),
         ];
-        assert_eq!(if_merge(&prog, &vec![(0, 0), (1, 0)]), None);
+        assert_eq!(if_merge(&prog, &vec![(0, 0), (1, 0)], false), None);
         // Nor when the later call is of another skill.
         let prog = vec![
             Stmt::If {
@@ -427,6 +538,6 @@ mod tests {
             },
             act(1, a),
         ];
-        assert_eq!(if_merge(&prog, &vec![(0, 0), (1, 0)]), None);
+        assert_eq!(if_merge(&prog, &vec![(0, 0), (1, 0)], false), None);
     }
 }

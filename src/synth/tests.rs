@@ -110,6 +110,21 @@ fn action_hoare_infers_and_widens_figs_11_and_12() {
     assert_eq!(r.skills, 4, "four moves along the bottom row");
 }
 
+/// Fig. 11's loop with its `move` unconditioned (as Fetch's `idle` is): its conditions stay
+/// `true`, so the move into the wall is no breakpoint, and the run goes on to the fuel.
+#[test]
+fn an_unconditioned_action_admits_every_state() {
+    let mut v = vocab();
+    let mv = action(&v, "move()") as usize;
+    v.actions[mv].unconditioned = true;
+    let mut p = fig11(&v);
+    let r = run(&v, &mut p);
+    let (pre, post) = move_conditions(&p);
+    assert!(!pre.bottom && pre.known == 0, "{pre:?}");
+    assert!(!post.bottom && post.known == 0, "{post:?}");
+    assert!(matches!(r.stop, Stop::Done(_)), "{:?}", r.stop);
+}
+
 #[test]
 fn action_lazybranch_inserts_an_if_before_the_call_fig_13() {
     let v = vocab();
@@ -206,7 +221,7 @@ fn fig14(v: &Vocabulary) -> (Vec<Stmt>, Vec<(u16, u8)>) {
 fn if_merge_turns_fig_14_into_fig_15() {
     let v = vocab();
     let (p, hole) = fig14(&v);
-    let merged = rules::if_merge(&p, &hole).expect("`move` is a merge point");
+    let merged = rules::if_merge(&p, &hole, false).expect("`move` is a merge point");
     assert_eq!(
         source(&v, &merged, false),
         "while (not present(marker)) {\nif (not frontIsClear()) {\nput(marker);\nturnLeft();\n}\nmove();\n}\n??\n"
@@ -240,7 +255,7 @@ fn if_merge_fail_leaves_the_branch_open() {
     if let Some(last) = hole.last_mut() {
         last.0 -= 1;
     }
-    assert_eq!(rules::if_merge(&p, &hole), None);
+    assert_eq!(rules::if_merge(&p, &hole, false), None);
     // Nor does a branch merge at a call of the same skill whose postcondition it does not imply.
     let (mut p, hole) = fig14(&v);
     if let Stmt::While { body, .. } = &mut p[0] {
@@ -253,7 +268,7 @@ fn if_merge_fail_leaves_the_branch_open() {
             };
         }
     }
-    assert_eq!(rules::if_merge(&p, &hole), None);
+    assert_eq!(rules::if_merge(&p, &hole, false), None);
 }
 
 #[test]

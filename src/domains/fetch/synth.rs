@@ -1,13 +1,55 @@
-//! Fetch's settings for the synthesizer.
+//! Fetch's settings for the synthesizer: the artifact's (`Fetch_Script/search.py`,
+//! `search_hook.py`), where it has them.
 //!
-//! The artifact searches on five support seeds and accepts a program at 85% success on its
-//! evaluation seeds; regusc asks the held-out 1000 seeds for 100% over up to 20 rounds, each adding
-//! a failing held-out seed to the search seeds (the defaults).
+//! - Pick-and-place searches over the block's predicates and skills alone, as the artifact's
+//!   `robot_dsl.py` declares them (`block_at_goal`, `block_is_grasped`, `block_above_goal`,
+//!   `block_below_gripper`, `block_inside_gripper`, `gripper_are_open`; `move_to_block`,
+//!   `move_down`, `move_to_goal`, `open_gripper`, `close_gripper`, `idle`). The domain declares
+//!   the hook's too, for the hook tasks; offered here they would more than double the children
+//!   of every hole.
+//! - `idle()` has no inferred conditions: the artifact gives every `idle` it inserts, and the
+//!   start sketch's, all-DNC states, so it is never a breakpoint and a branch ending in `idle`
+//!   always merges with the loop's.
+//! - A branch may merge with the call after its enclosing branch (`Params::merge_after_branch`):
+//!   how the artifact's nested `IF … ELSE`s of `pick.txt` come about (its case 2 leaves a hidden
+//!   copy of the merged `idle` at the end of both sides of each new `IF … ELSE`).
+//! - The artifact accepts a program at 85% success on its evaluation seeds; regusc asks the
+//!   held-out 1000 seeds for 100% over up to 20 rounds, each adding a failing held-out seed to
+//!   the search seeds (the defaults).
 
 use super::Task;
-use crate::synth::Config;
+use crate::synth::{Config, TaskVocabulary};
+
+/// The block's vocabulary: pick-and-place's.
+pub const PICK: TaskVocabulary = TaskVocabulary {
+    predicates: &[
+        "atGoal(block)",
+        "grasped(block)",
+        "aboveGoal(block)",
+        "belowGripper(block)",
+        "inGripper(block)",
+        "gripperOpen()",
+    ],
+    actions: &[
+        "moveAbove(block)",
+        "moveDown(block)",
+        "moveToGoal(block)",
+        "openGripper()",
+        "closeGripper()",
+        "idle()",
+    ],
+    unconditioned: &["idle()"],
+};
 
 /// The search settings for `task`.
-pub fn config(_task: Task) -> Config {
-    Config::default()
+pub fn config(task: Task) -> Config {
+    let mut c = Config {
+        vocabulary: match task {
+            Task::PickAndPlace | Task::PickAndPlaceNoSlip => Some(PICK),
+            Task::Hook | Task::HookBumps => None,
+        },
+        ..Config::default()
+    };
+    c.params.merge_after_branch = true;
+    c
 }
