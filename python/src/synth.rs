@@ -41,6 +41,7 @@ const OPTIONS: &[&str] = &[
     "branch_before_ifs",
     "branch_loops",
     "merge_after_branch",
+    "enough",
     "select",
     "elite",
     "horizons",
@@ -309,6 +310,13 @@ fn apply(
             "resume" => p.resume = get(&key, &v, b)?,
             "widen" => cfg.widen = get(&key, &v, b)?,
             "branch_before_ifs" => p.branch_before_ifs = get(&key, &v, b)?,
+            "enough" => {
+                let r: f64 = get(&key, &v, "a success rate from 0 to 1")?;
+                if !(0.0..=1.0).contains(&r) {
+                    return Err(PyValueError::new_err("enough must be a success rate from 0 to 1"));
+                }
+                cfg.enough = Some(r);
+            }
             "merge_after_branch" => p.merge_after_branch = get(&key, &v, b)?,
             "branch_loops" => p.branch_shape = Shape::looping(get(&key, &v, b)?),
             "select" => cfg.select = get(&key, &v, n)?,

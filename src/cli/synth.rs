@@ -134,6 +134,10 @@ pub struct SynthArgs {
     /// false; true for fetch).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub merge_after_branch: Option<bool>,
+    /// The held-out success rate, from 0 to 1, that ends the rounds of validation (default: 1,
+    /// every held-out seed; 0.95 for fetch, whose slip can fail any program).
+    #[arg(long, value_name = "RATE")]
+    pub enough: Option<f64>,
     /// The horizon curriculum: comma-separated skill counts the search drives first, each
     /// program surviving that long on every search seed before the next (default for highway:
     /// the artifact's 10,20 before its fuel of 30; `--horizons ""` for none).
@@ -241,6 +245,14 @@ where
             ctx,
             &Diagnostic::error("E0509", "bad timeout")
                 .with_hint("give a positive number of seconds"),
+        );
+        return 2;
+    }
+    if a.enough.is_some_and(|r| !(0.0..=1.0).contains(&r)) {
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0509", "bad --enough")
+                .with_hint("give a success rate from 0 to 1, such as 0.95"),
         );
         return 2;
     }
@@ -393,6 +405,7 @@ where
             .clone()
             .map_or_else(|| defaults.horizons.clone(), |h| h.0),
         vocabulary: defaults.vocabulary,
+        enough: a.enough.or(defaults.enough),
     };
     let make = |seed: u64| D::synth_start(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
@@ -501,6 +514,7 @@ where
                 "search_seeds": result.search_seeds,
                 "check_seeds": result.check_seeds,
                 "search_reward": result.search_reward,
+                "enough": result.enough,
                 "selection": result.selection.as_ref().map(|s| json!({
                     "seeds": format!("{}..{}", s.seeds.start, s.seeds.end),
                     "counted": s.counted,
@@ -721,7 +735,13 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
                 v.success_rate * 100.0,
                 v.mean_reward
             ));
-            if v.success_rate < 1.0 {
+            if let Some(rate) = r.enough.filter(|_| v.success_rate < 1.0) {
+                header.push(format!(
+                    "// ACCEPTED at {:.0}% or more of the held-out seeds (`--enough {rate}`); it fails on held-out seed {}.",
+                    rate * 100.0,
+                    v.first_failure.unwrap_or_default()
+                ));
+            } else if v.success_rate < 1.0 {
                 header.push(format!(
                     "// NOT GENERAL: it fails on held-out seed {}, and no later round did better{stopped}.",
                     v.first_failure.unwrap_or_default()

@@ -63,6 +63,11 @@ pub struct Config {
     pub holdout_start: u64,
     /// Rounds of "validate, add a failing held-out seed to the search seeds, search again".
     pub rounds: usize,
+    /// The held-out success that ends the rounds (`None`: every held-out seed). A task whose
+    /// runs are random beyond the initial state (Fetch's slip) may fail a seed whatever the
+    /// program does, and would otherwise search again until its rounds or time run out. The
+    /// artifact accepts Fetch programs at 85% (its hook at 90%).
+    pub enough: Option<f64>,
     /// Complete this sketch instead of searching for one (`regusc synth --sketch`).
     pub sketch: Option<Vec<Stmt>>,
     /// Goals below the task's to reach first, in order (doorKey: 0.5, the key).
@@ -204,6 +209,7 @@ impl Default for Config {
             select_start: 200_000,
             horizons: Vec::new(),
             vocabulary: None,
+            enough: None,
         }
     }
 }
@@ -323,6 +329,8 @@ pub struct Synthesis {
     pub validation: Option<Validation>,
     /// Maximizing with selection seeds: how the result was chosen.
     pub selection: Option<Selection>,
+    /// The rounds ended because the held-out success reached this rate ([`Config::enough`]).
+    pub enough: Option<f64>,
     pub rollouts: usize,
     pub rounds: usize,
     pub counters: Counters,
@@ -616,6 +624,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         .map(|k| cfg.seed + 1000 * k)
         .collect();
     let mut counters = Counters::default();
+    let mut kept: Option<Vec<Stmt>> = None;
     let mut result = Synthesis {
         source: None,
         best_source: None,
@@ -624,6 +633,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         search_reward: 0.0,
         validation: None,
         selection: None,
+        enough: None,
         rollouts: 0,
         rounds: 0,
         counters,
@@ -775,17 +785,8 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             .as_ref()
             .is_none_or(|v| validation.success_rate > v.success_rate);
         if better {
-            let source = if cfg.widen {
-                let seeds = search_seeds
-                    .iter()
-                    .chain(&result.check_seeds)
-                    .copied()
-                    .chain(cfg.holdout_range());
-                replay(&mut program, vocab, seeds.map(make));
-                render(&names, &program, info, &cfg.imports, true)
-            } else {
-                source
-            };
+            // Widened once, when the rounds are over: only the kept program is written.
+            kept = Some(program);
             result.source = Some(source.clone());
             result.best_source = Some(source);
             result.search_seeds = search_seeds.clone();
@@ -794,8 +795,16 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         }
         record.kept = better;
         record.validation = Some(validation.clone());
+        let enough = cfg
+            .enough
+            .is_some_and(|rate| validation.success_rate >= rate);
+        if enough && better {
+            result.enough = cfg.enough;
+        }
         match validation.first_failure {
-            Some(seed) if round + 1 < cfg.rounds && !stop.now() && !cfg.params.maximize => {
+            Some(seed)
+                if !enough && round + 1 < cfg.rounds && !stop.now() && !cfg.params.maximize =>
+            {
                 // Search again with the failing state among the search seeds.
                 record.joined = Some(seed);
                 result.round_log.push(record);
@@ -806,6 +815,19 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
                 break;
             }
         }
+    }
+    if let Some(mut program) = kept.filter(|_| cfg.widen) {
+        let seeds: Vec<u64> = result
+            .search_seeds
+            .iter()
+            .chain(&result.check_seeds)
+            .copied()
+            .chain(cfg.holdout_range())
+            .collect();
+        replay_parallel(&mut program, vocab, &seeds, make);
+        let source = render(&names, &program, info, &cfg.imports, true);
+        result.source = Some(source.clone());
+        result.best_source = Some(source);
     }
     result.cancelled = stop.cancelled();
     result.timed_out = !result.cancelled && stop.now();
@@ -1149,6 +1171,68 @@ pub fn replay<D: Domain + Clone>(
     let table = vocab.table();
     for mut d in starts {
         exec::run(program, &mut d, &table, exec::Mode::Record);
+    }
+}
+
+/// [`replay`] on the states `make` builds for `seeds`, in parallel: each run widens a copy of the
+/// program's conditions, and the copies are joined into it. The join is commutative, associative
+/// and idempotent, so the conditions are those of the sequential replay, whatever the threads.
+/// The states are built a chunk at a time (a domain's state can be large).
+pub fn replay_parallel<D: Domain + Clone + Send>(
+    program: &mut [Stmt],
+    vocab: &Vocabulary,
+    seeds: &[u64],
+    make: &dyn Fn(u64) -> D,
+) {
+    use rayon::prelude::*;
+    const CHUNK: usize = 64;
+    let table = vocab.table();
+    for chunk in seeds.chunks(CHUNK) {
+        let starts: Vec<D> = chunk.iter().map(|&s| make(s)).collect();
+        let base: &[Stmt] = program;
+        let copies: Vec<Vec<Stmt>> = starts
+            .into_par_iter()
+            .map(|mut d| {
+                let mut p = base.to_vec();
+                exec::run(&mut p, &mut d, &table, exec::Mode::Record);
+                p
+            })
+            .collect();
+        for c in &copies {
+            join_conditions(program, c);
+        }
+    }
+}
+
+/// Join the conditions of `other`, a copy of `program` with other conditions, into `program`.
+fn join_conditions(program: &mut [Stmt], other: &[Stmt]) {
+    for (s, o) in program.iter_mut().zip(other) {
+        match (s, o) {
+            (
+                Stmt::Act { pre, post, .. },
+                Stmt::Act {
+                    pre: p2, post: q2, ..
+                },
+            ) => {
+                *pre = pre.join(*p2);
+                *post = post.join(*q2);
+            }
+            (Stmt::While { body, .. }, Stmt::While { body: b2, .. }) => join_conditions(body, b2),
+            (
+                Stmt::If {
+                    then, otherwise, ..
+                },
+                Stmt::If {
+                    then: t2,
+                    otherwise: o2,
+                    ..
+                },
+            ) => {
+                join_conditions(then, t2);
+                join_conditions(otherwise, o2);
+            }
+            _ => {}
+        }
     }
 }
 

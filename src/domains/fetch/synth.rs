@@ -13,9 +13,10 @@
 //! - A branch may merge with the call after its enclosing branch (`Params::merge_after_branch`):
 //!   how the artifact's nested `IF … ELSE`s of `pick.txt` come about (its case 2 leaves a hidden
 //!   copy of the merged `idle` at the end of both sides of each new `IF … ELSE`).
-//! - The artifact accepts a program at 85% success on its evaluation seeds; regusc asks the
-//!   held-out 1000 seeds for 100% over up to 20 rounds, each adding a failing held-out seed to
-//!   the search seeds (the defaults).
+//! - The artifact accepts a program at 85% success on its evaluation seeds; regusc's rounds of
+//!   held-out validation (each adding a failing held-out seed to the search seeds) end at 95% on
+//!   the 1000 held-out seeds ([`ENOUGH`]): with the slip, a seed can fail whatever the program
+//!   does, so asking for 100% would search on until the rounds or the time run out.
 
 use super::Task;
 use crate::synth::{Config, TaskVocabulary};
@@ -41,6 +42,10 @@ pub const PICK: TaskVocabulary = TaskVocabulary {
     unconditioned: &["idle()"],
 };
 
+/// The held-out success that ends the rounds: the criterion (the artifact accepts at 85%
+/// for pick-and-place, 90% for the hook).
+pub const ENOUGH: f64 = 0.95;
+
 /// The search settings for `task`.
 pub fn config(task: Task) -> Config {
     let mut c = Config {
@@ -51,5 +56,6 @@ pub fn config(task: Task) -> Config {
         ..Config::default()
     };
     c.params.merge_after_branch = true;
+    c.enough = Some(ENOUGH);
     c
 }
