@@ -651,6 +651,10 @@ fn synth_writes_a_program_that_runs() {
         &["--keep-loop-exits", "maybe"],
         &["--multi-loop-pops", "many"],
         &["--keep-sketch", "sometimes"],
+        &["--enough", "1.5"],
+        &["--enough", "-0.1"],
+        &["--branch-loops", "maybe"],
+        &["--merge-after-branch", "maybe"],
     ] {
         let mut args = vec!["synth", "--task", "maze"];
         args.extend_from_slice(bad);

@@ -201,3 +201,27 @@ fn bad_world_files_are_diagnostics() {
             .expect("parses");
     assert_eq!(resolve_task(&w, &spans, None).expect("a task"), Task::Hook);
 }
+
+/// Pick-and-place searches the block's vocabulary only, as the artifact's `robot_dsl.py` has it,
+/// with `idle()` unconditioned; the hook tasks keep the domain's whole vocabulary.
+#[test]
+fn pick_and_place_searches_the_blocks_vocabulary_with_idle_unconditioned() {
+    let mut s = Session::with_env("fetch");
+    let id = s.add_source("<decls>", "");
+    let decls = s.compile(id).program.expect("compiles").declarations;
+    let full = crate::synth::Vocabulary::new(&decls, &FETCH);
+    let narrow = synth::config(Task::PickAndPlace)
+        .vocabulary
+        .expect("a narrower vocabulary")
+        .narrow(&full)
+        .expect("names the domain has");
+    assert!(full.actions.len() > narrow.actions.len());
+    let texts: Vec<&str> = narrow.actions.iter().map(|a| a.text.as_str()).collect();
+    assert_eq!(texts, synth::PICK.actions);
+    assert_eq!(narrow.instance_names, synth::PICK.predicates);
+    for a in &narrow.actions {
+        assert_eq!(a.unconditioned, a.text == "idle()", "{}", a.text);
+    }
+    assert!(synth::config(Task::Hook).vocabulary.is_none());
+    assert_eq!(synth::config(Task::PickAndPlace).enough, Some(0.95));
+}
