@@ -313,7 +313,9 @@ fn apply(
             "enough" => {
                 let r: f64 = get(&key, &v, "a success rate from 0 to 1")?;
                 if !(0.0..=1.0).contains(&r) {
-                    return Err(PyValueError::new_err("enough must be a success rate from 0 to 1"));
+                    return Err(PyValueError::new_err(
+                        "enough must be a success rate from 0 to 1",
+                    ));
                 }
                 cfg.enough = Some(r);
             }
