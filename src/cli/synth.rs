@@ -277,7 +277,8 @@ where
         return 1;
     };
     let vocab = Vocabulary::new(&decls, info);
-    let vocab = match D::synth_config(task).vocabulary {
+    let defaults = D::synth_config(task);
+    let vocab = match defaults.vocabulary {
         None => vocab,
         Some(narrow) => match narrow.narrow(&vocab) {
             Ok(v) => v,
@@ -316,7 +317,6 @@ where
             }
         }
     };
-    let defaults = D::synth_config(task);
     let mut params = defaults.params;
     if let Some(p) = a.pops {
         params.pops = p;

@@ -191,7 +191,7 @@ pub fn resume<D: Domain + Clone>(
 
 /// Join the conditions inferred in `from` into `into`, a program that differs from `from` at `at`
 /// only: a statement inserted or removed there, or none (`at: None`: the same shape).
-fn join_conditions(into: &mut [Stmt], from: &[Stmt], at: Option<&[(u16, u8)]>) {
+pub(super) fn join_conditions(into: &mut [Stmt], from: &[Stmt], at: Option<&[(u16, u8)]>) {
     let Some(((i, branch), rest)) = at.and_then(|a| a.split_first()) else {
         into.iter_mut()
             .zip(from)

@@ -1199,39 +1199,7 @@ pub fn replay_parallel<D: Domain + Clone + Send>(
             })
             .collect();
         for c in &copies {
-            join_conditions(program, c);
-        }
-    }
-}
-
-/// Join the conditions of `other`, a copy of `program` with other conditions, into `program`.
-fn join_conditions(program: &mut [Stmt], other: &[Stmt]) {
-    for (s, o) in program.iter_mut().zip(other) {
-        match (s, o) {
-            (
-                Stmt::Act { pre, post, .. },
-                Stmt::Act {
-                    pre: p2, post: q2, ..
-                },
-            ) => {
-                *pre = pre.join(*p2);
-                *post = post.join(*q2);
-            }
-            (Stmt::While { body, .. }, Stmt::While { body: b2, .. }) => join_conditions(body, b2),
-            (
-                Stmt::If {
-                    then, otherwise, ..
-                },
-                Stmt::If {
-                    then: t2,
-                    otherwise: o2,
-                    ..
-                },
-            ) => {
-                join_conditions(then, t2);
-                join_conditions(otherwise, o2);
-            }
-            _ => {}
+            exec::join_conditions(program, c, None);
         }
     }
 }
