@@ -41,6 +41,7 @@ const OPTIONS: &[&str] = &[
     "branch_before_ifs",
     "branch_loops",
     "merge_after_branch",
+    "survive",
     "enough",
     "select",
     "elite",
@@ -320,6 +321,7 @@ fn apply(
                 cfg.enough = Some(r);
             }
             "merge_after_branch" => p.merge_after_branch = get(&key, &v, b)?,
+            "survive" => p.survive = get(&key, &v, b)?,
             "branch_loops" => p.branch_shape = Shape::looping(get(&key, &v, b)?),
             "select" => cfg.select = get(&key, &v, n)?,
             "elite" => p.elite = get(&key, &v, n)?,

@@ -134,13 +134,18 @@ pub struct SynthArgs {
     /// false; true for fetch).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub merge_after_branch: Option<bool>,
+    /// Maximizing: a program must drive until its fuel is spent on every search seed; one that
+    /// crashes (or ends early) on any of them is dropped, as in the artifact's highway search,
+    /// instead of the crash counting as that seed's reward (default false).
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub survive: Option<bool>,
     /// The held-out success rate, from 0 to 1, that ends the rounds of validation (default: 1,
     /// every held-out seed; 0.95 for fetch, whose slip can fail any program).
     #[arg(long, value_name = "RATE")]
     pub enough: Option<f64>,
     /// The horizon curriculum: comma-separated skill counts the search drives first, each
-    /// program surviving that long on every search seed before the next (default for highway:
-    /// the artifact's 10,20 before its fuel of 30; `--horizons ""` for none).
+    /// program surviving that long on every search seed before the next (default: none; the
+    /// artifact's highway search drives 10, then 20 skills before its fuel of 30: `10,20`).
     #[arg(long, value_name = "N,N,...", value_parser = parse_horizons)]
     pub horizons: Option<Horizons>,
     /// Run every candidate from the start, as the artifact does, instead of going on from where
@@ -334,6 +339,9 @@ where
     }
     if let Some(on) = a.merge_after_branch {
         params.merge_after_branch = on;
+    }
+    if let Some(on) = a.survive {
+        params.survive = on;
     }
     if let Some(on) = a.branch_loops {
         params.branch_shape = crate::synth::rules::Shape::looping(on);

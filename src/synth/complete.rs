@@ -92,6 +92,14 @@ pub struct Params {
     /// mean is the best so far (`Completion::best_program`), and never expanded. Nothing is a
     /// solution: the search runs until its budget is spent.
     pub maximize: bool,
+    /// Maximizing: a run must drive until its fuel is spent on every search seed, as in the
+    /// artifact's highway search. A candidate whose run on any seed ends otherwise — in a crash
+    /// (`eval_program`: a reward of −1 on any seed is `FAIL_TYPE`), or at the program's end
+    /// before the fuel (the artifact queues only programs that still have work, and keeps only
+    /// those out of fuel on every seed) — is dropped, instead of that seed counting with its
+    /// reward. The search then maximizes the mean reward among programs that survive every
+    /// search seed. Off: a crash is only a low reward.
+    pub survive: bool,
     /// Maximizing: how many of the best complete programs to keep for selection (see [`Elite`]).
     pub elite: usize,
 }
@@ -127,6 +135,7 @@ impl Default for Params {
             merge_after_branch: false,
             keep_loop_exits: false,
             maximize: false,
+            survive: false,
             elite: 0,
         }
     }
@@ -693,6 +702,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             let mut d = self.starts[i].clone();
             let run = exec::run(&mut done, &mut d, self.env.table, Mode::Forced);
             self.counters.env_steps += run.skills;
+            if self.params.survive && !matches!(run.stop, Stop::Done(Termination::Fuel)) {
+                return;
+            }
             total += run.reward;
         }
         let mean = total / self.starts.len().max(1) as f64;
@@ -776,7 +788,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             let survive = self.horizon.is_some();
             let maximize = self.params.maximize || survive;
             let mut survived = !matches!(run.stop, Stop::Done(t) if t != Termination::Fuel);
+            let must_survive = self.params.survive;
             let reached = match &run.stop {
+                Stop::Done(t) if must_survive && *t != Termination::Fuel => return Verdict::Fail,
                 Stop::Done(_) if maximize => true,
                 Stop::Done(Termination::Failure) => return Verdict::Fail,
                 Stop::Done(_) if run.reward < goal => return Verdict::Fail,
@@ -832,6 +846,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     return Verdict::Fail;
                 }
                 match r.stop {
+                    Stop::Done(t) if must_survive && t != Termination::Fuel => {
+                        return Verdict::Fail
+                    }
                     Stop::Done(_) if maximize => {}
                     Stop::Done(Termination::Failure) => return Verdict::Fail,
                     Stop::Done(_) if r.reward < goal => return Verdict::Fail,

@@ -837,3 +837,78 @@ fn the_synthesizers_runs_agree_with_the_interpreter_on_fetch() {
         "{ends:?}"
     );
 }
+
+/// `--survive` is the artifact's highway rule: a candidate that crashes on any search seed is
+/// dropped, so the program found drives until its fuel on every search seed. Without it, the
+/// same search keeps a faster program that crashes on two of the dense seeds.
+#[test]
+fn survive_drops_every_program_that_crashes_on_a_search_seed() {
+    use crate::support::{regusc, scratch, write};
+    let dir = scratch("synth", "survive");
+    let sketch = write(
+        &dir,
+        "s.regus",
+        "import highway;\nwhile (true) {\n    ??\n}\n",
+    );
+    let crashes = |survive: bool| {
+        let mut args = vec![
+            "synth",
+            "--env",
+            "highway",
+            "--task",
+            "highway",
+            "--sketch",
+            &sketch,
+            "--pops",
+            "15",
+            "--holdout",
+            "10",
+            "--select",
+            "0",
+            "--format",
+            "json",
+        ];
+        if survive {
+            args.push("--survive");
+        }
+        let out = regusc(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        let file = write(
+            &dir,
+            &format!("p{survive}.regus"),
+            v["program"].as_str().expect("program"),
+        );
+        let seeds: Vec<u64> = v["search_seeds"]
+            .as_array()
+            .expect("seeds")
+            .iter()
+            .map(|s| s.as_u64().expect("seed"))
+            .collect();
+        assert_eq!(seeds, [0, 1000, 2000, 3000, 4000, 5000]);
+        // The search draws seed s at density 0.2 when s / 1000 is even, at 1.0 when odd.
+        seeds
+            .iter()
+            .filter(|&&s| {
+                let task = if (s / 1000) % 2 == 0 {
+                    "highwaySparse"
+                } else {
+                    "highway"
+                };
+                let range = format!("{s}..{}", s + 1);
+                let out = regusc(&[
+                    "eval", &file, "--env", "highway", "--task", task, "--seeds", &range,
+                    "--format", "json",
+                ]);
+                let e: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+                e["results"][0]["terminated_by"] == "failure"
+            })
+            .count()
+    };
+    assert_eq!(crashes(true), 0);
+    assert!(crashes(false) > 0);
+}

@@ -20,6 +20,14 @@
 //!   artifact's (a program must drive 10, then 20 skills without a crash on every search seed
 //!   before the full 30); it commits the search to the first program that survives, often one that
 //!   only slows down, and measured worse: held-out 4.8, 1.3, 0.0 and 0.0 on search seeds 0..3.
+//! - Not the artifact's either: a crash is a low reward (−1 on that seed), not the end of the
+//!   candidate. `--survive` is the artifact's rule (`eval_program` drops a candidate with a
+//!   reward of −1 on any seed, and keeps only programs out of fuel on every seed). On our seeds
+//!   it keeps the programs that slow down: held-out dense means for search seeds 0..3 were 0.0,
+//!   0.0, 3.2 and 5.8 (4.4 on average without it: 5.7, 3.1, 4.4, 3.9); with `--horizons 10,20`
+//!   too (the artifact's whole configuration) 0.0, none found, 0.0 and 6.5. Every dense seed can
+//!   be survived (`while (true) { slower(); }` survives 299 of seeds 0..300), but three dense
+//!   seeds that a fast program survives are rare, so the rule mostly selects for slowness.
 
 use super::{Highway, Task};
 use crate::domain::Domain;
