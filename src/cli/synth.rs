@@ -14,13 +14,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-#[derive(clap::Args, Debug)]
+#[derive(clap::Args, Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SynthArgs {
     /// The environment.
     #[arg(long, default_value = "karel")]
     pub env: String,
     /// The task to solve.
-    #[arg(long)]
+    #[arg(long, required_unless_present = "resume", default_value = "")]
     pub task: String,
     /// The first search seed (the search also draws its random choices from it).
     #[arg(long, default_value_t = 0)]
@@ -192,9 +192,31 @@ pub struct SynthArgs {
     pub widen: Option<bool>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
+    /// Write the search's whole state to FILE between rollouts — at most every
+    /// `--checkpoint-every` seconds, and when the search ends or is stopped (Ctrl-C, SIGTERM) —
+    /// atomically (a temporary file, then a rename); `--resume FILE` goes on from it.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Seconds between two checkpoint writes at least (default 30; 0: after every rollout).
+    #[arg(long, value_name = "SECS")]
+    pub checkpoint_every: Option<f64>,
+    /// Go on with the search saved in a checkpoint, with the settings it was started with (give
+    /// no other option), to the program the uninterrupted search finds; it checkpoints to FILE
+    /// as it goes.
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+/// `regusc synth --resume FILE` as clap reads it, to tell whether anything else was given.
+#[derive(clap::Parser)]
+struct Bare {
+    #[command(flatten)]
+    a: SynthArgs,
+}
+
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
 pub enum StrategyArg {
     /// Tree search over loop sketches, reward-guided completion, conditionals on demand.
     Regus,
@@ -212,7 +234,9 @@ pub enum StrategyArg {
     EnumS,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
 pub enum UctArg {
     Best,
     Mean,
@@ -231,12 +255,90 @@ impl From<StrategyArg> for synth::Strategy {
 }
 
 pub fn synth(ctx: &Ctx, a: SynthArgs) -> u8 {
+    let (a, resume) = match a.resume.clone() {
+        None => (a, None),
+        Some(path) => match resumed(ctx, &a, &path) {
+            Ok((a, cp)) => (a, Some(cp)),
+            Err(code) => return code,
+        },
+    };
     let env = a.env.clone();
-    crate::with_env!(env.as_str(), D => synth_in::<D>(ctx, a))
+    crate::with_env!(env.as_str(), D => synth_in::<D>(ctx, a, resume))
         .unwrap_or_else(|| unknown_env(ctx, &env))
 }
 
-fn synth_in<D: Env + Sync>(ctx: &Ctx, a: SynthArgs) -> u8
+/// `--resume FILE`: the settings the checkpoint was started with, and the checkpoint.
+fn resumed(
+    ctx: &Ctx,
+    a: &SynthArgs,
+    path: &std::path::Path,
+) -> Result<(SynthArgs, Box<synth::checkpoint::Checkpoint>), u8> {
+    use clap::Parser;
+    let fail = |message: String, hint: &str| {
+        print_plain(ctx, &Diagnostic::error("E0512", message).with_hint(hint));
+        2
+    };
+    // What this run writes, and how fast: its own; everything else is the checkpoint's.
+    const OWN: [&str; 8] = [
+        "format",
+        "out",
+        "curve",
+        "plot",
+        "report",
+        "report_episodes",
+        "threads",
+        "checkpoint_every",
+    ];
+    let given = serde_json::to_value(a).unwrap_or_default();
+    let bare = Bare::try_parse_from([
+        std::ffi::OsStr::new("synth"),
+        std::ffi::OsStr::new("--resume"),
+        path.as_os_str(),
+    ])
+    .ok()
+    .and_then(|b| serde_json::to_value(b.a).ok());
+    let own = |mut v: serde_json::Value| {
+        if let (Some(m), Some(g)) = (v.as_object_mut(), given.as_object()) {
+            for k in OWN {
+                if let Some(x) = g.get(k) {
+                    m.insert(k.to_string(), x.clone());
+                }
+            }
+        }
+        v
+    };
+    if bare.map(own) != Some(given.clone()) {
+        return Err(fail(
+            "`--resume` takes the search's settings from its checkpoint".to_string(),
+            "give `--resume FILE` with at most --format, --out, --curve, --plot, --report, \
+             --report-episodes, --threads and --checkpoint-every",
+        ));
+    }
+    let cp = synth::checkpoint::load(path).map_err(|e| {
+        fail(
+            e.to_string(),
+            "give a file that `regusc synth --checkpoint` wrote",
+        )
+    })?;
+    let mut stored: SynthArgs = serde_json::from_value(own(cp.settings.clone())).map_err(|e| {
+        fail(
+            format!(
+                "the settings in `{}` are not this regusc's: {e}",
+                path.display()
+            ),
+            "resume with the regusc that wrote the checkpoint",
+        )
+    })?;
+    stored.checkpoint = Some(path.to_path_buf());
+    stored.resume = None;
+    Ok((stored, Box::new(cp)))
+}
+
+fn synth_in<D: Env + Sync>(
+    ctx: &Ctx,
+    a: SynthArgs,
+    resume: Option<Box<synth::checkpoint::Checkpoint>>,
+) -> u8
 where
     D::State: Clone + Send + Sync,
 {
@@ -265,6 +367,16 @@ where
         print_plain(
             ctx,
             &Diagnostic::error("E0509", "bad --cp").with_hint("give a number of 0 or more"),
+        );
+        return 2;
+    }
+    if a.checkpoint_every
+        .is_some_and(|t| !(t.is_finite() && t >= 0.0))
+    {
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0509", "bad --checkpoint-every")
+                .with_hint("give a number of seconds, 0 or more"),
         );
         return 2;
     }
@@ -414,6 +526,19 @@ where
             .map_or_else(|| defaults.horizons.clone(), |h| h.0),
         vocabulary: defaults.vocabulary,
         enough: a.enough.or(defaults.enough),
+        checkpoint: a
+            .checkpoint
+            .clone()
+            .map(|path| synth::checkpoint::Checkpointing {
+                path,
+                every: Duration::from_secs_f64(a.checkpoint_every.unwrap_or(30.0)),
+                settings: serde_json::to_value(SynthArgs {
+                    resume: None,
+                    ..a.clone()
+                })
+                .unwrap_or_default(),
+            }),
+        resume,
     };
     let make = |seed: u64| D::synth_start(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
@@ -561,6 +686,14 @@ where
                 );
             }
         }
+    }
+    if let Some(e) = &result.checkpoint_error {
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0503", format!("cannot write the checkpoint {e}"))
+                .with_hint("give `--checkpoint` a file in a folder that exists and can be written"),
+        );
+        return 1;
     }
     if result.cancelled {
         130
@@ -780,7 +913,7 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
 }
 
 /// `--horizons`: skill counts.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Horizons(pub Vec<u64>);
 
 /// `10,20` → [10, 20]; the empty string → none.

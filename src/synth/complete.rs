@@ -201,7 +201,7 @@ impl Counters {
 }
 
 /// Counters over a whole synthesis.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Counters {
     /// Candidate programs executed (each on every search seed it needed).
     pub programs: u64,

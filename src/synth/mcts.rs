@@ -9,7 +9,7 @@ use rand::seq::IndexedRandom;
 use rand_chacha::ChaCha8Rng;
 
 /// A sketch statement.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Sk {
     While(Lit, Vec<Sk>),
     /// A nonterminal `??S`, still to be expanded.
@@ -208,13 +208,16 @@ pub enum UctValue {
 }
 
 /// One node of the search tree.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Node {
     pub sketch: Vec<Sk>,
     pub parent: Option<usize>,
     pub children: Option<Vec<usize>>,
     pub visits: u32,
+    #[serde(with = "super::checkpoint::bits")]
     pub best: f64,
     /// The sum of the rollout rewards below the node.
+    #[serde(with = "super::checkpoint::bits")]
     pub total: f64,
     pub depth: u32,
     /// Nothing more to learn below this node.
@@ -244,6 +247,20 @@ pub struct Tree {
 }
 
 impl Tree {
+    /// What a checkpoint keeps of the tree: its nodes and the conditions' rewards (the rest is
+    /// the search's settings).
+    pub fn snapshot(&self) -> (Vec<Node>, Vec<(Lit, f64)>) {
+        let mut cond: Vec<(Lit, f64)> = self.cond_value.iter().map(|(l, v)| (*l, *v)).collect();
+        cond.sort_by_key(|(l, _)| (l.inst, l.negated));
+        (self.nodes.clone(), cond)
+    }
+
+    /// The tree as [`Tree::snapshot`] saw it.
+    pub fn restore(&mut self, nodes: Vec<Node>, cond: Vec<(Lit, f64)>) {
+        self.nodes = nodes;
+        self.cond_value = cond.into_iter().collect();
+    }
+
     pub fn new(literals: Vec<Lit>, max_loops: usize) -> Tree {
         Tree {
             nodes: vec![Node {

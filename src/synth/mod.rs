@@ -1,6 +1,7 @@
 //! Reward-guided synthesis (paper Sec. 4): a Monte Carlo tree search over loop sketches whose
 //! rollouts are completed by the reward-guided completer.
 
+pub mod checkpoint;
 pub mod complete;
 pub mod curve;
 pub mod exec;
@@ -134,6 +135,11 @@ pub struct Config {
     /// The artifact's Fetch pick-and-place searches over the block's predicates and skills
     /// alone; the domain also declares the hook's.
     pub vocabulary: Option<TaskVocabulary>,
+    /// Write the search's state to a file between rollouts ([`checkpoint`]).
+    pub checkpoint: Option<checkpoint::Checkpointing>,
+    /// Go on from this state instead of starting afresh: a search with the same settings
+    /// resumed from any of its checkpoints finds what it would have found uninterrupted.
+    pub resume: Option<Box<checkpoint::Checkpoint>>,
 }
 
 /// Predicate instances and actions of a task's search, as written.
@@ -210,6 +216,8 @@ impl Default for Config {
             horizons: Vec::new(),
             vocabulary: None,
             enough: None,
+            checkpoint: None,
+            resume: None,
         }
     }
 }
@@ -287,18 +295,20 @@ impl std::fmt::Debug for Accept {
 }
 
 /// Figures of the validation on held-out seeds.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Validation {
     pub seeds: std::ops::Range<u64>,
     /// How many of `seeds` count: those that never joined the search seeds.
     pub counted: usize,
+    #[serde(with = "checkpoint::bits")]
     pub mean_reward: f64,
+    #[serde(with = "checkpoint::bits")]
     pub success_rate: f64,
     pub first_failure: Option<u64>,
 }
 
 /// How the result of a maximizing search was chosen among its best complete programs.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Selection {
     pub seeds: std::ops::Range<u64>,
     /// How many of `seeds` count (those that are not search seeds).
@@ -308,13 +318,15 @@ pub struct Selection {
     /// The chosen one's rank on the search seeds (0: the best there) and its mean reward on
     /// the selection seeds.
     pub rank: usize,
+    #[serde(with = "checkpoint::bits")]
     pub mean_reward: f64,
     /// The mean on the selection seeds of the best program on the search seeds.
+    #[serde(with = "checkpoint::bits")]
     pub first_mean_reward: f64,
 }
 
 /// What a synthesis found and what it cost.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Synthesis {
     /// A program reaching the goal on every search seed, as annotated ReGuS (canonical layout).
     pub source: Option<String>,
@@ -325,11 +337,13 @@ pub struct Synthesis {
     /// The check seeds a solution also reached the goal on (`Config::check_seeds`).
     pub check_seeds: Vec<u64>,
     /// Mean reward of the program on the search seeds (the best one seen when nothing was found).
+    #[serde(with = "checkpoint::bits")]
     pub search_reward: f64,
     pub validation: Option<Validation>,
     /// Maximizing with selection seeds: how the result was chosen.
     pub selection: Option<Selection>,
     /// The rounds ended because the held-out success reached this rate ([`Config::enough`]).
+    #[serde(with = "checkpoint::bits_opt")]
     pub enough: Option<f64>,
     pub rollouts: usize,
     pub rounds: usize,
@@ -343,16 +357,20 @@ pub struct Synthesis {
     pub rollout_log: Vec<Rollout>,
     /// Every round of search and held-out validation, in order (for reports).
     pub round_log: Vec<Round>,
+    /// Why a checkpoint could not be written (the first failure), when one could not.
+    #[serde(skip)]
+    pub checkpoint_error: Option<String>,
 }
 
 /// One sketch the search completed (a rollout), and what its completion reached.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Rollout {
     /// The round (1-based).
     pub round: usize,
     /// The sketch as ReGuS, holes as `??`.
     pub sketch: String,
     /// The best mean reward its completion reached on the round's search seeds.
+    #[serde(with = "checkpoint::bits")]
     pub reward: f64,
     /// Whether its completion solved the round's search seeds.
     pub solved: bool,
@@ -362,7 +380,7 @@ pub struct Rollout {
 }
 
 /// One round: a search on `search_seeds`, then the validation of what it found.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Round {
     /// 1-based.
     pub round: usize,
@@ -613,7 +631,12 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     cfg: &Config,
     progress: &mut dyn FnMut(&Progress),
 ) -> Synthesis {
-    let started = Instant::now();
+    let resume = cfg.resume.as_deref();
+    // A resumed search counts its time on from its checkpoint's.
+    let now = Instant::now();
+    let started = resume
+        .and_then(|c| now.checked_sub(c.elapsed))
+        .unwrap_or(now);
     let stop = Budget {
         deadline: cfg.timeout.map(|t| started + t),
         cancel: cfg.cancel.as_deref(),
@@ -625,6 +648,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         .collect();
     let mut counters = Counters::default();
     let mut kept: Option<Vec<Stmt>> = None;
+    let mut writer = cfg.checkpoint.clone().map(checkpoint::Writer::new);
     let mut result = Synthesis {
         source: None,
         best_source: None,
@@ -642,13 +666,60 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         cancelled: false,
         rollout_log: Vec::new(),
         round_log: Vec::new(),
+        checkpoint_error: None,
     };
     let names = vocab.names();
     let establishes = vocab.establishes();
     // The sketch that solved the last round (tree strategies only).
     let mut solved_by: Option<Vec<Sk>> = None;
-    for round in 0..cfg.rounds.max(1) {
+    let mut first_round = 0;
+    let mut resumed_search = None;
+    if let Some(c) = resume {
+        rng = c.rng.clone();
+        search_seeds = c.search_seeds.clone();
+        counters = c.counters;
+        kept = c.kept.clone();
+        solved_by = c.solved_by.clone();
+        result = c.result.clone();
+        first_round = c.round;
+        resumed_search = c.search.clone();
+    }
+    for round in first_round..cfg.rounds.max(1) {
         result.rounds = round + 1;
+        // The state as this round starts, for its checkpoints.
+        let at_start = writer
+            .as_ref()
+            .map(|_| (result.clone(), kept.clone(), solved_by.clone()));
+        let resumed = resumed_search.take();
+        let checkpoint_of = |search: Option<checkpoint::SearchState>,
+                             rng: &ChaCha8Rng,
+                             counters: &Counters,
+                             log: &[Rollout],
+                             settings: &serde_json::Value| {
+            let (r, kept, solved_by) = at_start.clone().expect("checkpointing");
+            checkpoint::Checkpoint {
+                version: checkpoint::VERSION,
+                settings: settings.clone(),
+                round,
+                search_seeds: search_seeds.clone(),
+                kept,
+                solved_by,
+                result: Synthesis {
+                    rollout_log: log.to_vec(),
+                    ..r
+                },
+                counters: *counters,
+                elapsed: started.elapsed(),
+                rng: rng.clone(),
+                search,
+            }
+        };
+        if resumed.is_none() && !stop.now() {
+            if let Some(w) = writer.as_mut() {
+                let cp = checkpoint_of(None, &rng, &counters, &result.rollout_log, w.settings());
+                w.offer(cp);
+            }
+        }
         let starts: Vec<D> = search_seeds.iter().map(|&s| make(s)).collect();
         let checks: Vec<D> = result.check_seeds.iter().map(|&s| make(s)).collect();
         let accept = cfg.accept.as_ref().map(|a| {
@@ -714,6 +785,13 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
                 ..*p
             })
         };
+        let mut offer =
+            |s: checkpoint::SearchState, rng: &ChaCha8Rng, counters: &Counters, log: &[Rollout]| {
+                if let Some(w) = writer.as_mut() {
+                    let cp = checkpoint_of(Some(s), rng, counters, log, w.settings());
+                    w.offer(cp);
+                }
+            };
         let (found, mut best, best_program, elite, rollouts) = search(
             &env,
             vocab,
@@ -725,6 +803,14 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             started,
             &mut report,
             &mut result.rollout_log,
+            Boundary {
+                resume: resumed,
+                offer: if cfg.checkpoint.is_some() {
+                    Some(&mut offer)
+                } else {
+                    None
+                },
+            },
         );
         let found = match found {
             None if cfg.params.maximize => {
@@ -832,7 +918,17 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     result.cancelled = stop.cancelled();
     result.timed_out = !result.cancelled && stop.now();
     result.elapsed = started.elapsed();
+    result.checkpoint_error = writer.and_then(checkpoint::Writer::finish);
     result
+}
+
+/// A round's tree search and its checkpoints: the state to go on from, and where to offer the
+/// state after every rollout.
+type Offer<'a> = &'a mut dyn FnMut(checkpoint::SearchState, &ChaCha8Rng, &Counters, &[Rollout]);
+
+struct Boundary<'a> {
+    resume: Option<checkpoint::SearchState>,
+    offer: Option<Offer<'a>>,
 }
 
 /// Maximizing: the program of `elite` with the best mean on the selection seeds (the better
@@ -925,9 +1021,18 @@ fn search<D: Domain + Clone + Send + Sync>(
     started: Instant,
     progress: &mut dyn FnMut(&Progress),
     log: &mut Vec<Rollout>,
+    boundary: Boundary<'_>,
 ) -> (Option<Solved>, f64, Option<Vec<Stmt>>, Elite, usize) {
+    let Boundary {
+        resume,
+        offer: mut offer_state,
+    } = boundary;
     let names = vocab.names();
-    let mut note = |sketch: &[Stmt], reward: f64, solved: bool, counters: &Counters| {
+    let note = |log: &mut Vec<Rollout>,
+                sketch: &[Stmt],
+                reward: f64,
+                solved: bool,
+                counters: &Counters| {
         let text = names.source(sketch, false);
         log.push(Rollout {
             round: 0,
@@ -956,7 +1061,7 @@ fn search<D: Domain + Clone + Send + Sync>(
     };
     if let Some((sketch, params)) = single {
         let c = complete::complete(sketch.clone(), env, params, rng, counters, stop);
-        note(&sketch, c.best, c.solution.is_some(), counters);
+        note(log, &sketch, c.best, c.solution.is_some(), counters);
         progress(&Progress {
             round: 1,
             rollouts: 1,
@@ -1012,13 +1117,65 @@ fn search<D: Domain + Clone + Send + Sync>(
     };
     let mut best_program = None;
     let mut elite = Elite::new(params.elite);
+    let mut guard = 0;
+    // Where the search stands, for a checkpoint.
+    let state_of = |tree: &Tree,
+                    cache: &HashMap<Vec<Sk>, f64>,
+                    by_size: &std::collections::VecDeque<Vec<Sk>>,
+                    rollouts: usize,
+                    guard: usize,
+                    best: f64,
+                    best_program: &Option<Vec<Stmt>>,
+                    elite: &Elite| {
+        let (nodes, conditions) = tree.snapshot();
+        checkpoint::SearchState {
+            nodes,
+            conditions: conditions
+                .into_iter()
+                .map(|(l, v)| (l, checkpoint::F(v)))
+                .collect(),
+            cache: cache
+                .iter()
+                .map(|(k, v)| (k.clone(), checkpoint::F(*v)))
+                .collect(),
+            by_size: by_size.iter().cloned().collect(),
+            rollouts,
+            guard,
+            best: checkpoint::F(best),
+            best_program: best_program.clone(),
+            elite_capacity: elite.capacity,
+            elite: elite
+                .programs
+                .iter()
+                .map(|(m, p)| (checkpoint::F(*m), p.clone()))
+                .collect(),
+        }
+    };
+    let resuming = resume.is_some();
+    if let Some(s) = resume {
+        // Past the last round's sketch (checkpoints are taken after it).
+        tree.restore(
+            s.nodes,
+            s.conditions.into_iter().map(|(l, v)| (l, v.0)).collect(),
+        );
+        cache = s.cache.into_iter().map(|(k, v)| (k, v.0)).collect();
+        by_size = s.by_size.into_iter().collect();
+        rollouts = s.rollouts;
+        guard = s.guard;
+        best = s.best.0;
+        best_program = s.best_program;
+        elite = Elite {
+            capacity: s.elite_capacity,
+            programs: s.elite.into_iter().map(|(m, p)| (m.0, p)).collect(),
+        };
+    }
     // The sketch of the last round first; where it fails, the tree search never completes it
     // again this round (it is in the cache).
-    if let Some(key) = first.filter(|_| cfg.rollouts > 0) {
+    if let Some(key) = first.filter(|_| cfg.rollouts > 0 && !resuming) {
         rollouts += 1;
         let program = rollout_program(key);
         let c = complete::complete(program.clone(), env, params, rng, counters, stop);
-        note(&program, c.best, c.solution.is_some(), counters);
+        note(log, &program, c.best, c.solution.is_some(), counters);
         if let Some(s) = c.solution {
             report(progress, rollouts, 1.0, counters, started);
             return (
@@ -1034,8 +1191,20 @@ fn search<D: Domain + Clone + Send + Sync>(
         elite.merge(c.elite);
         cache.insert(key.to_vec(), c.best);
         report(progress, rollouts, best, counters, started);
+        if let Some(offer) = offer_state.as_mut().filter(|_| !stop.now()) {
+            let s = state_of(
+                &tree,
+                &cache,
+                &by_size,
+                rollouts,
+                guard,
+                best,
+                &best_program,
+                &elite,
+            );
+            offer(s, rng, counters, log);
+        }
     }
-    let mut guard = 0;
     while rollouts < cfg.rollouts && guard < cfg.rollouts * 20 + 100 {
         guard += 1;
         if stop.now() || cfg.max_env_steps.is_some_and(|m| counters.env_steps >= m) {
@@ -1066,7 +1235,7 @@ fn search<D: Domain + Clone + Send + Sync>(
                     best_program: bp,
                     elite: e,
                 } = complete::complete(program.clone(), env, params, rng, counters, stop);
-                note(&program, b, solution.is_some(), counters);
+                note(log, &program, b, solution.is_some(), counters);
                 elite.merge(e);
                 if b > best || best_program.is_none() {
                     best = best.max(b);
@@ -1088,6 +1257,20 @@ fn search<D: Domain + Clone + Send + Sync>(
                 // A terminal sketch: rolling it out again would teach nothing.
                 tree.mark_exhausted(n);
             }
+        }
+        // Between two rollouts: a state to go on from (not after one the budget cut short).
+        if let Some(offer) = offer_state.as_mut().filter(|_| !stop.now()) {
+            let s = state_of(
+                &tree,
+                &cache,
+                &by_size,
+                rollouts,
+                guard,
+                best,
+                &best_program,
+                &elite,
+            );
+            offer(s, rng, counters, log);
         }
     }
     (None, best, best_program, elite, rollouts)

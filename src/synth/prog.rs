@@ -7,7 +7,7 @@ use crate::ir::Args;
 
 /// A conjunction of predicate literals over at most 64 predicate instances, or `false` (⊥, the
 /// condition of a statement that never ran). `known` has a bit per literal present, `value` its sign.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct Abs {
     pub bottom: bool,
     pub known: u64,
@@ -71,7 +71,7 @@ impl Abs {
 }
 
 /// A literal: predicate instance `inst`, negated or not.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct Lit {
     pub inst: u16,
     pub negated: bool,
@@ -112,7 +112,7 @@ pub fn literals(n: usize) -> Vec<Lit> {
 }
 
 /// What a hole will become.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum HoleKind {
     /// A block hole `??C` of the sketch.
     Block,
@@ -123,7 +123,7 @@ pub enum HoleKind {
 }
 
 /// A statement of a partial program.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Stmt {
     /// A skill applied to objects (an index into the completer's action table), with its inferred
     /// precondition and postcondition.

@@ -6,6 +6,7 @@
 
 mod ant;
 mod artifact;
+mod checkpoint;
 mod cli;
 mod convert;
 mod curriculum;

@@ -1,0 +1,163 @@
+//! `regusc synth --checkpoint` and `--resume`: a search killed midway goes on from its last
+//! checkpoint to the program the uninterrupted search finds (#20).
+
+use crate::support::{regusc, scratch};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// The search every test here runs: maze, cut to 15 rollouts so that it takes a few seconds
+/// (it finds no program so soon, and exits 1 with the best partial one).
+const SEARCH: [&str; 9] = [
+    "synth",
+    "--task",
+    "maze",
+    "--rollouts",
+    "15",
+    "--holdout",
+    "50",
+    "--format",
+    "json",
+];
+
+/// The JSON a search printed, without what differs between two runs of it: the seconds.
+fn outcome(stdout: &[u8]) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_slice(stdout).expect("json");
+    let program = v["program"].as_str().expect("program");
+    // The header's line of figures ends in the seconds the search took.
+    let program: Vec<&str> = program
+        .lines()
+        .filter(|l| !l.contains("environment steps,"))
+        .collect();
+    v["program"] = program.join("\n").into();
+    for key in ["wall_seconds", "curve"] {
+        v.as_object_mut().expect("object").remove(key);
+    }
+    v
+}
+
+/// Start the search with a checkpoint written after every rollout, and wait until the
+/// checkpoint holds at least `rollouts` rollouts of the search.
+fn start_until(file: &Path, rollouts: u64) -> Child {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_regusc"))
+        .args(SEARCH)
+        .args(["--checkpoint", file.to_str().expect("utf-8")])
+        .args(["--checkpoint-every", "0"])
+        .current_dir(crate::support::root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary runs");
+    let started = Instant::now();
+    loop {
+        let done = std::fs::read(file)
+            .ok()
+            .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+            .and_then(|v| v["search"]["rollouts"].as_u64())
+            .is_some_and(|n| n >= rollouts);
+        if done {
+            return child;
+        }
+        if let Ok(Some(status)) = child.try_wait() {
+            panic!("the search ended ({status}) before its checkpoint held {rollouts} rollouts");
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(300),
+            "no checkpoint"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// The exit code and [`outcome`] of a search run to its end.
+fn whole() -> (Option<i32>, serde_json::Value) {
+    let out = regusc(&SEARCH);
+    (out.status.code(), outcome(&out.stdout))
+}
+
+fn resume(file: &Path) -> (Option<i32>, serde_json::Value) {
+    let out = regusc(&[
+        "synth",
+        "--resume",
+        file.to_str().expect("utf-8"),
+        "--format",
+        "json",
+    ]);
+    (out.status.code(), outcome(&out.stdout))
+}
+
+#[test]
+fn a_killed_search_resumes_to_the_program_of_an_uninterrupted_one() {
+    let dir = scratch("checkpoint", "killed");
+    let whole = whole();
+    assert_eq!(whole.1["rollouts"], 15, "{whole:?}");
+    assert!(
+        whole.1["programs_evaluated"].as_u64() > Some(0),
+        "{whole:?}"
+    );
+
+    // SIGKILL: nothing is written at the end; the last checkpoint written stands.
+    let file = dir.join("killed.json");
+    let mut child = start_until(&file, 5);
+    child.kill().expect("kill");
+    let _ = child.wait();
+    let cp: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&file).expect("checkpoint")).expect("json");
+    let at = cp["search"]["rollouts"].as_u64().expect("rollouts");
+    assert!((5..15).contains(&at), "killed after {at} rollouts");
+    assert_eq!(resume(&file), whole);
+    // No temporary file is left beside it.
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, ["killed.json"], "{names:?}");
+}
+
+#[test]
+fn sigterm_stops_a_search_with_a_checkpoint_to_resume_from() {
+    let dir = scratch("checkpoint", "sigterm");
+    let file = dir.join("term.json");
+    let child = start_until(&file, 3);
+    let status = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(status.success());
+    let out = child.wait_with_output().expect("wait");
+    // Stopped as by Ctrl-C: exit 130, with the best program so far on stdout.
+    assert_eq!(out.status.code(), Some(130), "{out:?}");
+    let stopped: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(stopped["cancelled"], true);
+    assert_eq!(resume(&file), whole());
+}
+
+#[test]
+fn resume_refuses_other_settings_and_files_that_are_not_checkpoints() {
+    let dir = scratch("checkpoint", "bad");
+    let other = crate::support::write(&dir, "other.json", "{\"version\": 1, \"round\": 0}");
+    let out = regusc(&["synth", "--resume", &other]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("E0512") && err.contains("not a regusc checkpoint"),
+        "{err}"
+    );
+
+    let newer = crate::support::write(&dir, "newer.json", "{\"version\": 99}");
+    let err = String::from_utf8_lossy(&regusc(&["synth", "--resume", &newer]).stderr).into_owned();
+    assert!(err.contains("format 99"), "{err}");
+
+    let missing = dir.join("missing.json");
+    let out = regusc(&["synth", "--resume", missing.to_str().expect("utf-8")]);
+    assert_eq!(out.status.code(), Some(2));
+
+    // A search setting besides --resume is refused: it would not be the search that was saved.
+    let out = regusc(&["synth", "--resume", &other, "--seed", "3"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("takes the search's settings"), "{err}");
+
+    let out = regusc(&["synth", "--task", "maze", "--checkpoint-every", "-1"]);
+    assert_eq!(out.status.code(), Some(2));
+}
