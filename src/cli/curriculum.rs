@@ -44,6 +44,11 @@ pub struct CurriculumArgs {
     pub search_log: Option<PathBuf>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
+    /// Seconds between two writes of a task's checkpoint (`DIR/<task>.checkpoint.json`, written
+    /// while its search runs and when it is stopped, removed once the task is done; a rerun
+    /// goes on from it) at least (default 30; 0: after every rollout).
+    #[arg(long, value_name = "SECS")]
+    pub checkpoint_every: Option<f64>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -233,6 +238,18 @@ where
     // The skills lifted so far: procedure name → module path.
     let mut skills: Vec<(String, String)> = Vec::new();
     let mut rows = Vec::new();
+    if a.checkpoint_every
+        .is_some_and(|t| !(t.is_finite() && t >= 0.0))
+    {
+        print_plain(
+            ctx,
+            &Diagnostic::error("E0509", "bad --checkpoint-every")
+                .with_hint("give a number of seconds, 0 or more"),
+        );
+        return 2;
+    }
+    let every = Duration::from_secs_f64(a.checkpoint_every.unwrap_or(30.0));
+    let interrupt = super::synth::interrupt_flag();
     let started = Instant::now();
     let mut failed = false;
     for step in &c.tasks {
@@ -513,12 +530,55 @@ where
                 }
             }
         }
+        // The task's search checkpoints as it goes; a rerun goes on from where it stopped, if the
+        // step is the same (its settings as written, and the ablation or not).
+        let checkpoint = out.join(format!("{name}.checkpoint.json"));
+        let settings = json!({
+            "curriculum_task": rows.len(),
+            "step": format!("{step:?}"),
+            "no_curriculum": a.no_curriculum,
+        });
+        if !a.fresh && checkpoint.exists() {
+            match synth::checkpoint::load(&checkpoint) {
+                Ok(cp) if cp.settings == settings => {
+                    errln!("{name}: going on from {}", checkpoint.display());
+                    cfg.resume = Some(Box::new(cp));
+                }
+                Ok(_) => errln!(
+                    "{name}: {} is another search's; starting afresh",
+                    checkpoint.display()
+                ),
+                Err(e) => errln!("{name}: {e}; starting afresh"),
+            }
+        }
+        cfg.checkpoint = Some(synth::checkpoint::Checkpointing {
+            path: checkpoint.clone(),
+            every,
+            settings,
+        });
+        cfg.cancel = Some(interrupt.clone());
         // The search's own initial states (the ant search's front threshold).
         let make = |seed: u64| D::synth_start(task, seed);
-        if a.format == Format::Human {
+        if a.format == Format::Human && cfg.resume.is_none() {
             errln!("{name}: synthesizing ...");
         }
         let r = synth::synthesize(&vocab, info, &make, &validate, &cfg, &mut |_| {});
+        if let Some(e) = &r.checkpoint_error {
+            print_plain(
+                ctx,
+                &Diagnostic::error("E0503", format!("cannot write the checkpoint {e}")),
+            );
+            return 1;
+        }
+        if r.cancelled {
+            errln!(
+                "{name}: stopped; rerun the curriculum to go on from {}",
+                checkpoint.display()
+            );
+            return 130;
+        }
+        // Done with: the program (or its failure) is the record now.
+        let _ = std::fs::remove_file(&checkpoint);
         if let Some((file, path)) = &log {
             if !super::synth::flush_search_log(file) {
                 print_plain(

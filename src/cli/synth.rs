@@ -793,7 +793,7 @@ impl<T: Copy + Send + Sync> SynthReport<'_, T> {
 
 /// Raised by the first Ctrl-C: the search stops and the best program so far is written. A second
 /// Ctrl-C ends the process at once.
-fn interrupt_flag() -> Arc<AtomicBool> {
+pub(super) fn interrupt_flag() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let f = flag.clone();
     // Fails only when a handler is already installed (a second synthesis in one process).

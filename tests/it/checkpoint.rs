@@ -36,6 +36,15 @@ fn outcome(stdout: &[u8]) -> serde_json::Value {
     v
 }
 
+/// The rollouts of the round under way that a checkpoint file holds (0 without one).
+fn rollouts_in(file: &Path) -> u64 {
+    std::fs::read(file)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .and_then(|v| v["search"]["rollouts"].as_u64())
+        .unwrap_or(0)
+}
+
 /// Start the search with a checkpoint written after every rollout, and wait until the
 /// checkpoint holds at least `rollouts` rollouts of the search.
 fn start_until(file: &Path, rollouts: u64) -> Child {
@@ -50,12 +59,7 @@ fn start_until(file: &Path, rollouts: u64) -> Child {
         .expect("binary runs");
     let started = Instant::now();
     loop {
-        let done = std::fs::read(file)
-            .ok()
-            .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
-            .and_then(|v| v["search"]["rollouts"].as_u64())
-            .is_some_and(|n| n >= rollouts);
-        if done {
+        if rollouts_in(file) >= rollouts {
             return child;
         }
         if let Ok(Some(status)) = child.try_wait() {
@@ -75,7 +79,9 @@ fn whole() -> (Option<i32>, serde_json::Value) {
     (out.status.code(), outcome(&out.stdout))
 }
 
-fn resume(file: &Path) -> (Option<i32>, serde_json::Value) {
+/// The exit code and [`outcome`] of a resumed search, and how many rollouts it ran itself (its
+/// learning curve has a row for each).
+fn resume(file: &Path) -> ((Option<i32>, serde_json::Value), usize) {
     let out = regusc(&[
         "synth",
         "--resume",
@@ -83,7 +89,9 @@ fn resume(file: &Path) -> (Option<i32>, serde_json::Value) {
         "--format",
         "json",
     ]);
-    (out.status.code(), outcome(&out.stdout))
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let ran = v["curve"].as_array().map_or(0, Vec::len);
+    ((out.status.code(), outcome(&out.stdout)), ran)
 }
 
 #[test]
@@ -105,7 +113,10 @@ fn a_killed_search_resumes_to_the_program_of_an_uninterrupted_one() {
         serde_json::from_slice(&std::fs::read(&file).expect("checkpoint")).expect("json");
     let at = cp["search"]["rollouts"].as_u64().expect("rollouts");
     assert!((5..15).contains(&at), "killed after {at} rollouts");
-    assert_eq!(resume(&file), whole);
+    let (resumed, ran) = resume(&file);
+    assert_eq!(resumed, whole);
+    // It went on from the checkpoint: the rollouts before it were not run again.
+    assert!(ran <= 15 - at as usize, "{ran} rollouts after {at}");
     // No temporary file is left beside it.
     let names: Vec<String> = std::fs::read_dir(&dir)
         .expect("dir")
@@ -129,7 +140,7 @@ fn sigterm_stops_a_search_with_a_checkpoint_to_resume_from() {
     assert_eq!(out.status.code(), Some(130), "{out:?}");
     let stopped: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
     assert_eq!(stopped["cancelled"], true);
-    assert_eq!(resume(&file), whole());
+    assert_eq!(resume(&file).0, whole());
 }
 
 #[test]
@@ -160,4 +171,65 @@ fn resume_refuses_other_settings_and_files_that_are_not_checkpoints() {
 
     let out = regusc(&["synth", "--task", "maze", "--checkpoint-every", "-1"]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// The curriculum resumes inside a task: a run killed while a task's search runs goes on from
+/// that task's checkpoint when it is run again, to what an uninterrupted run writes.
+#[test]
+fn a_killed_curriculum_resumes_inside_its_task() {
+    let dir = scratch("checkpoint", "curriculum");
+    let file = crate::support::write(
+        &dir,
+        "maze.json",
+        r#"{ "env": "karel", "eval_seeds": "1..50", "tasks": [ { "task": "maze",
+             "predicates": ["frontIsClear()", "leftIsClear()", "rightIsClear()", "present(marker)"],
+             "actions": ["move()", "turnLeft()", "turnRight()", "put(marker)", "pickUp(marker)"],
+             "rollouts": 15 } ] }"#,
+    );
+    let run = |out: &Path| {
+        let o = regusc(&[
+            "curriculum",
+            &file,
+            "--out",
+            out.to_str().expect("utf-8"),
+            "--format",
+            "json",
+        ]);
+        let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+        v.as_object_mut().expect("object").remove("seconds");
+        for t in v["tasks"].as_array_mut().expect("tasks") {
+            t.as_object_mut().expect("task").remove("seconds");
+        }
+        let partial = std::fs::read_to_string(out.join("maze.partial.regus")).expect("partial");
+        let resumed = String::from_utf8_lossy(&o.stderr).contains("going on from");
+        ((o.status.code(), v, partial), resumed)
+    };
+    let (whole, resumed) = run(&dir.join("whole"));
+    assert!(!resumed);
+    assert_eq!(whole.1["tasks"][0]["rollouts"], 15, "{:?}", whole.1);
+
+    let out = dir.join("killed");
+    let checkpoint = out.join("maze.checkpoint.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_regusc"))
+        .args(["curriculum", &file, "--out", out.to_str().expect("utf-8")])
+        .args(["--checkpoint-every", "0", "--format", "json"])
+        .current_dir(crate::support::root())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("binary runs");
+    let started = Instant::now();
+    while rollouts_in(&checkpoint) < 5 {
+        assert!(child.try_wait().expect("wait").is_none(), "ended first");
+        assert!(
+            started.elapsed() < Duration::from_secs(300),
+            "no checkpoint"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().expect("kill");
+    let _ = child.wait();
+    assert_eq!(run(&out), (whole, true));
+    // The task is done: its checkpoint is gone.
+    assert!(!checkpoint.exists());
 }
