@@ -42,6 +42,7 @@ const OPTIONS: &[&str] = &[
     "branch_loops",
     "merge_after_branch",
     "survive",
+    "max_memory",
     "enough",
     "select",
     "elite",
@@ -322,6 +323,10 @@ fn apply(
             }
             "merge_after_branch" => p.merge_after_branch = get(&key, &v, b)?,
             "survive" => p.survive = get(&key, &v, b)?,
+            "max_memory" => {
+                let bytes: u64 = get(&key, &v, "a number of bytes")?;
+                cfg.max_memory = Some(Arc::new(search::complete::MemoryBound::new(bytes)));
+            }
             "branch_loops" => p.branch_shape = Shape::looping(get(&key, &v, b)?),
             "select" => cfg.select = get(&key, &v, n)?,
             "elite" => p.elite = get(&key, &v, n)?,

@@ -49,6 +49,10 @@ pub struct CurriculumArgs {
     /// goes on from it) at least (default 30; 0: after every rollout).
     #[arg(long, value_name = "SECS")]
     pub checkpoint_every: Option<f64>,
+    /// Stop a task's search, as at its timeout, once the process holds this much memory (as
+    /// `regusc synth --max-memory`: `512M`, `4G`).
+    #[arg(long, value_name = "SIZE", value_parser = super::synth::parse_size)]
+    pub max_memory: Option<u64>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -250,6 +254,9 @@ where
     }
     let every = Duration::from_secs_f64(a.checkpoint_every.unwrap_or(30.0));
     let interrupt = super::synth::interrupt_flag();
+    let memory = a
+        .max_memory
+        .map(|b| std::sync::Arc::new(synth::complete::MemoryBound::new(b)));
     let started = Instant::now();
     let mut failed = false;
     for step in &c.tasks {
@@ -557,6 +564,7 @@ where
             settings,
         });
         cfg.cancel = Some(interrupt.clone());
+        cfg.max_memory = memory.clone();
         // The search's own initial states (the ant search's front threshold).
         let make = |seed: u64| D::synth_start(task, seed);
         if a.format == Format::Human && cfg.resume.is_none() {

@@ -55,6 +55,11 @@ pub struct SynthArgs {
     /// Wall-clock budget in seconds.
     #[arg(long, value_name = "SECS")]
     pub timeout: Option<f64>,
+    /// Stop the search, as at a timeout, once the process holds this much memory (its resident
+    /// set: mostly the completer's queue of candidates and the states their runs paused in):
+    /// bytes, or with a unit, `512M`, `4G` (powers of 1024).
+    #[arg(long, value_name = "SIZE", value_parser = parse_size)]
+    pub max_memory: Option<u64>,
     /// Held-out seeds a solution is validated on (disjoint from the search seeds).
     #[arg(long, default_value_t = 1000)]
     pub holdout: u64,
@@ -539,6 +544,9 @@ where
                 .unwrap_or_default(),
             }),
         resume,
+        max_memory: a
+            .max_memory
+            .map(|b| Arc::new(synth::complete::MemoryBound::new(b))),
     };
     let make = |seed: u64| D::synth_start(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
@@ -669,6 +677,7 @@ where
                 "rounds": result.rounds,
                 "timed_out": result.timed_out,
                 "cancelled": result.cancelled,
+                "out_of_memory": result.out_of_memory,
                 "curve": curve.to_json(),
             });
             outln!("{v}");
@@ -686,6 +695,12 @@ where
                 );
             }
         }
+    }
+    if result.out_of_memory {
+        errln!(
+            "note: the search stopped at the memory bound ({} MiB held); the best program so far is written",
+            a.max_memory.unwrap_or(0) >> 20
+        );
     }
     if let Some(e) = &result.checkpoint_error {
         print_plain(
@@ -819,6 +834,8 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
     )];
     let stopped = if r.cancelled {
         " before Ctrl-C"
+    } else if r.out_of_memory {
+        " before the memory bound"
     } else if r.timed_out {
         " before the timeout"
     } else {
@@ -910,6 +927,32 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
         .unwrap_or_default();
     let text = format!("{}\n{body}", header.join("\n"));
     crate::fmt::format_source(&text).unwrap_or(text)
+}
+
+/// `--max-memory`: a number of bytes, or with a unit (K, M, G, T: powers of 1024; `MB`,
+/// `GiB` and the like too).
+pub fn parse_size(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (number, unit) = t.split_at(split);
+    let shift = match unit.trim().to_ascii_lowercase().as_str() {
+        "" | "b" => 0,
+        "k" | "kb" | "kib" => 10,
+        "m" | "mb" | "mib" => 20,
+        "g" | "gb" | "gib" => 30,
+        "t" | "tb" | "tib" => 40,
+        _ => return Err(format!("`{s}`: give bytes, or a size such as 512M or 4G")),
+    };
+    let n: f64 = number
+        .parse()
+        .map_err(|_| format!("`{s}`: give bytes, or a size such as 512M or 4G"))?;
+    let bytes = n * 2f64.powi(shift);
+    if !(1.0..1.8e19).contains(&bytes) {
+        return Err(format!("`{s}`: give a size of at least one byte"));
+    }
+    Ok(bytes as u64)
 }
 
 /// `--horizons`: skill counts.

@@ -15,22 +15,83 @@ use std::sync::atomic::{AtomicBool, Ordering as AtomicOrdering};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// When a search must stop early: a wall-clock deadline, or a flag another thread raises (Ctrl-C).
+/// When a search must stop early: a wall-clock deadline, a flag another thread raises (Ctrl-C),
+/// or a bound on the memory the process holds.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Budget<'a> {
     pub deadline: Option<Instant>,
     pub cancel: Option<&'a AtomicBool>,
+    pub memory: Option<&'a MemoryBound>,
 }
 
 impl Budget<'_> {
-    /// True once the deadline has passed or the flag is raised.
+    /// True once the deadline has passed, the flag is raised or the memory bound is reached.
     pub fn now(&self) -> bool {
-        self.cancelled() || self.deadline.is_some_and(|d| Instant::now() >= d)
+        self.cancelled()
+            || self.deadline.is_some_and(|d| Instant::now() >= d)
+            || self.memory.is_some_and(MemoryBound::reached)
+    }
+
+    /// True once the memory bound was reached.
+    pub fn out_of_memory(&self) -> bool {
+        self.memory.is_some_and(MemoryBound::was_reached)
     }
 
     pub fn cancelled(&self) -> bool {
         self.cancel.is_some_and(|c| c.load(AtomicOrdering::Relaxed))
     }
+}
+
+/// A bound on the memory the process holds (`--max-memory`): its resident set, as Linux reports
+/// it in `/proc/self/status`, read every 64th time the search asks (the queues of candidates,
+/// with the environment states their runs paused in, are what grows). Where the resident set
+/// cannot be read, the bound is never reached.
+#[derive(Debug)]
+pub struct MemoryBound {
+    pub bytes: u64,
+    asked: std::sync::atomic::AtomicU64,
+    hit: AtomicBool,
+}
+
+impl MemoryBound {
+    pub fn new(bytes: u64) -> MemoryBound {
+        MemoryBound {
+            bytes,
+            asked: std::sync::atomic::AtomicU64::new(0),
+            hit: AtomicBool::new(false),
+        }
+    }
+
+    /// Whether the process holds `bytes` or more (once true, always true).
+    pub fn reached(&self) -> bool {
+        if self.was_reached() {
+            return true;
+        }
+        if !self
+            .asked
+            .fetch_add(1, AtomicOrdering::Relaxed)
+            .is_multiple_of(64)
+        {
+            return false;
+        }
+        let over = resident_bytes().is_some_and(|r| r >= self.bytes);
+        if over {
+            self.hit.store(true, AtomicOrdering::Relaxed);
+        }
+        over
+    }
+
+    pub fn was_reached(&self) -> bool {
+        self.hit.load(AtomicOrdering::Relaxed)
+    }
+}
+
+/// The process's resident set in bytes (Linux), or `None`.
+pub fn resident_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
 }
 
 /// The completer's knobs (the artifact's defaults in [`Params::default`]).

@@ -135,6 +135,8 @@ pub struct Config {
     /// The artifact's Fetch pick-and-place searches over the block's predicates and skills
     /// alone; the domain also declares the hook's.
     pub vocabulary: Option<TaskVocabulary>,
+    /// Stop the search, as at a timeout, once the process holds this much memory.
+    pub max_memory: Option<Arc<complete::MemoryBound>>,
     /// Write the search's state to a file between rollouts ([`checkpoint`]).
     pub checkpoint: Option<checkpoint::Checkpointing>,
     /// Go on from this state instead of starting afresh: a search with the same settings
@@ -216,6 +218,7 @@ impl Default for Config {
             horizons: Vec::new(),
             vocabulary: None,
             enough: None,
+            max_memory: None,
             checkpoint: None,
             resume: None,
         }
@@ -353,6 +356,9 @@ pub struct Synthesis {
     pub timed_out: bool,
     /// True when the cancel flag stopped the search.
     pub cancelled: bool,
+    /// True when the memory bound stopped the search (`Config::max_memory`).
+    #[serde(default)]
+    pub out_of_memory: bool,
     /// Every sketch the search completed, in order, over all rounds (for reports).
     pub rollout_log: Vec<Rollout>,
     /// Every round of search and held-out validation, in order (for reports).
@@ -640,6 +646,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     let stop = Budget {
         deadline: cfg.timeout.map(|t| started + t),
         cancel: cfg.cancel.as_deref(),
+        memory: cfg.max_memory.as_deref(),
     };
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     let table = vocab.table();
@@ -664,6 +671,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         elapsed: Duration::ZERO,
         timed_out: false,
         cancelled: false,
+        out_of_memory: false,
         rollout_log: Vec::new(),
         round_log: Vec::new(),
         checkpoint_error: None,
@@ -916,7 +924,8 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         result.best_source = Some(source);
     }
     result.cancelled = stop.cancelled();
-    result.timed_out = !result.cancelled && stop.now();
+    result.out_of_memory = !result.cancelled && stop.out_of_memory();
+    result.timed_out = !result.cancelled && !result.out_of_memory && stop.now();
     result.elapsed = started.elapsed();
     result.checkpoint_error = writer.and_then(checkpoint::Writer::finish);
     result

@@ -237,3 +237,41 @@ fn interpreter_limits_and_the_cancel_hook() {
     assert_eq!(o.terminated_by, Termination::Cancelled);
     assert_eq!(o.skills, 12, "polled before each iteration and each skill");
 }
+
+/// `--max-memory` stops a search that would grow for gigabytes (doorKey's queue), as a timeout
+/// would: the best partial program is written and the output says why it stopped.
+#[test]
+fn a_search_stops_at_its_memory_bound() {
+    use crate::support::regusc;
+    let out = regusc(&[
+        "synth",
+        "--task",
+        "doorKey",
+        "--max-memory",
+        "96M",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    assert_eq!(v["out_of_memory"], true, "{v}");
+    assert_eq!(v["timed_out"], false);
+    assert_eq!(v["found"], false);
+    assert!(
+        v["program"]
+            .as_str()
+            .expect("program")
+            .contains("before the memory bound"),
+        "{v}"
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("stopped at the memory bound (96 MiB"), "{err}");
+
+    // Sizes are bytes or a number with a unit.
+    for bad in ["12Q", "-3M", "0", "G"] {
+        let out = regusc(&["synth", "--task", "maze", "--max-memory", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+    }
+    let out = regusc(&["curriculum", "x.json", "--out", "y", "--max-memory", "1.5Q"]);
+    assert_eq!(out.status.code(), Some(2));
+}
