@@ -163,6 +163,12 @@ pub struct Params {
     pub survive: bool,
     /// Maximizing: how many of the best complete programs to keep for selection (see [`Elite`]).
     pub elite: usize,
+    /// At most this many queued candidates keep the runs they paused in (an environment state
+    /// and the conditions per search seed, for their children to go on from). Past it, the
+    /// worst half loses them: a child of one of those runs from the start — the same program
+    /// and verdict, more environment steps. The queue of a long search (doorKey's 150,000 pops)
+    /// would otherwise hold gigabytes.
+    pub cached_runs: usize,
 }
 
 /// The control structures a hole may become, besides skill calls.
@@ -198,6 +204,7 @@ impl Default for Params {
             maximize: false,
             survive: false,
             elite: 0,
+            cached_runs: 20_000,
         }
     }
 }
@@ -430,6 +437,8 @@ struct Search<'e, 'a, D> {
     params: Params,
     counters: &'e mut Counters,
     queue: BinaryHeap<Cand<D>>,
+    /// How many of `queue`'s candidates hold their runs (`Params::cached_runs`).
+    cached: usize,
     order: u64,
     best: f64,
     best_program: Option<Vec<Stmt>>,
@@ -474,6 +483,7 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
         params,
         counters,
         queue: BinaryHeap::new(),
+        cached: 0,
         order: 0,
         best: f64::NEG_INFINITY,
         best_program: None,
@@ -510,6 +520,7 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                     let Some(c) = s.queue.pop() else {
                         break;
                     };
+                    s.cached -= usize::from(c.runs.is_some());
                     let children = s.expand(&c, rng);
                     if let Some(log) = s.env.on_pop {
                         log(&Pop {
@@ -548,8 +559,11 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                 // old one kept when a later stage may give the search back).
                 let queue = std::mem::take(&mut s.queue);
                 if params.stage_pops.is_some() {
+                    // Kept for later, with fewer runs: it may never be searched again.
+                    let (queue, _) = shed(queue, s.cached, params.cached_runs / 8);
                     saved.push(queue);
                 }
+                s.cached = 0;
                 stage += 1;
                 s.set_stage(&goals, &horizons, stage);
                 stage_began = pops;
@@ -562,6 +576,7 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                     stage -= 1;
                     s.set_stage(&goals, &horizons, stage);
                     s.queue = queue;
+                    s.cached = s.queue.iter().filter(|c| c.runs.is_some()).count();
                     stage_began = pops;
                 }
                 _ => break,
@@ -569,6 +584,26 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
         }
     }
     s.done(None)
+}
+
+/// `queue` with runs kept by its best `keep` candidates at most (`cached` hold them now), and
+/// how many hold them then.
+fn shed<D>(
+    queue: BinaryHeap<Cand<D>>,
+    mut cached: usize,
+    keep: usize,
+) -> (BinaryHeap<Cand<D>>, usize) {
+    // Ascending: the worst (popped last) first.
+    let mut all = queue.into_sorted_vec();
+    for c in &mut all {
+        if cached <= keep {
+            break;
+        }
+        if c.runs.take().is_some() {
+            cached -= 1;
+        }
+    }
+    (BinaryHeap::from(all), cached)
 }
 
 fn count_loops(block: &[Stmt]) -> usize {
@@ -591,6 +626,13 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         self.horizon = horizons[stage];
         self.last = stage + 1 == goals.len();
         self.starts = self.base.iter().map(|d| self.staged(d)).collect();
+    }
+
+    /// The worst queued candidates lose their runs until half of `Params::cached_runs` keep
+    /// theirs (the best ones, which are popped first).
+    fn shed_runs(&mut self) {
+        let queue = std::mem::take(&mut self.queue);
+        (self.queue, self.cached) = shed(queue, self.cached, self.params.cached_runs / 2);
     }
 
     fn staged(&self, d: &D) -> D {
@@ -712,6 +754,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                             size + prog::structures(&prog) as f64
                         };
                         self.order += 1;
+                        let cached = runs.is_some();
                         self.queue.push(Cand {
                             prog,
                             search,
@@ -721,6 +764,10 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                             order: self.order,
                             runs: runs.map(Arc::new),
                         });
+                        self.cached += usize::from(cached);
+                        if self.cached > self.params.cached_runs {
+                            self.shed_runs();
+                        }
                     }
                 }
             }

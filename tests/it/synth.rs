@@ -912,3 +912,27 @@ fn survive_drops_every_program_that_crashes_on_a_search_seed() {
     assert_eq!(crashes(true), 0);
     assert!(crashes(false) > 0);
 }
+
+/// Candidates deep in the queue lose the runs they paused in (`Params::cached_runs`): a child of
+/// one runs from the start. The search is the same — same program, same programs evaluated —
+/// with more environment steps when a shed candidate is popped.
+#[test]
+fn shedding_the_queues_runs_keeps_the_search() {
+    let mut cfg = regusc::karel::synth::config(Task::Harvester);
+    cfg.holdout = 50;
+    let whole = run_synth(Task::Harvester, &cfg);
+    cfg.params.cached_runs = 4;
+    let shed = run_synth(Task::Harvester, &cfg);
+    assert!(whole.source.is_some());
+    assert_eq!(
+        plain(whole.source.as_deref().unwrap_or("")),
+        plain(shed.source.as_deref().unwrap_or(""))
+    );
+    assert_eq!(whole.counters.programs, shed.counters.programs);
+    assert!(
+        shed.counters.env_steps > whole.counters.env_steps,
+        "{} vs {}",
+        shed.counters.env_steps,
+        whole.counters.env_steps
+    );
+}
