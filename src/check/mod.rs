@@ -888,10 +888,21 @@ impl Checker {
                 let conds: Vec<Option<ir::Cond>> = parts.iter().map(|p| self.cond(p)).collect();
                 let conds: Option<Vec<ir::Cond>> = conds.into_iter().collect();
                 let conds = conds?;
-                Some(if matches!(c.kind, CondKind::And(_)) {
-                    ir::Cond::And(conds)
+                // `(a and b) and c` is `a and b and c` (the formatter drops those parentheses):
+                // an operand of the same kind is spliced in, so both check to the same program.
+                let and = matches!(c.kind, CondKind::And(_));
+                let mut flat = Vec::with_capacity(conds.len());
+                for cond in conds {
+                    match cond {
+                        ir::Cond::And(inner) if and => flat.extend(inner),
+                        ir::Cond::Or(inner) if !and => flat.extend(inner),
+                        other => flat.push(other),
+                    }
+                }
+                Some(if and {
+                    ir::Cond::And(flat)
                 } else {
-                    ir::Cond::Or(conds)
+                    ir::Cond::Or(flat)
                 })
             }
             CondKind::Pred(call) => {
