@@ -48,7 +48,8 @@ pub struct CurriculumArgs {
 
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
-struct Curriculum {
+#[doc(hidden)]
+pub struct Curriculum {
     env: String,
     /// The seeds every solution is accepted on, `A..B` (the artifact: 1..1000).
     #[serde(default = "default_eval_seeds")]
@@ -162,7 +163,7 @@ struct Row {
     success: Option<f64>,
 }
 
-pub fn curriculum(ctx: &Ctx, a: CurriculumArgs) -> u8 {
+pub(crate) fn curriculum(ctx: &Ctx, a: CurriculumArgs) -> u8 {
     let text = match std::fs::read_to_string(&a.file) {
         Ok(t) => t,
         Err(e) => {
@@ -173,7 +174,7 @@ pub fn curriculum(ctx: &Ctx, a: CurriculumArgs) -> u8 {
             return 1;
         }
     };
-    let c: Curriculum = match serde_json::from_str(&text) {
+    let c = match read(&text) {
         Ok(c) => c,
         Err(e) => {
             print_plain(
@@ -189,6 +190,79 @@ pub fn curriculum(ctx: &Ctx, a: CurriculumArgs) -> u8 {
     };
     crate::with_env!(c.env.as_str(), D => run_curriculum::<D>(ctx, &a, &c))
         .unwrap_or_else(|| unknown_env(ctx, &c.env))
+}
+
+/// A curriculum file's text as a [`Curriculum`] (the JSON reader `regusc curriculum` uses).
+#[doc(hidden)]
+pub fn read(text: &str) -> Result<Curriculum, serde_json::Error> {
+    serde_json::from_str(text)
+}
+
+/// The seeds after the evaluation ones on which an earlier task's program is replayed in this
+/// task (empty where the evaluation seeds end at the last seed).
+fn replay_seeds(eval: &std::ops::Range<u64>) -> std::ops::Range<u64> {
+    eval.end..eval.end.saturating_add(REPLAY as u64)
+}
+
+/// For the fuzz targets: read a curriculum and make the checks of its fields that need no search
+/// (the domain, the seed ranges, each task's name and vocabulary, its sketch, its lift), as
+/// `regusc curriculum` makes them. `Err` names the first problem.
+#[doc(hidden)]
+pub fn preflight(text: &str) -> Result<usize, String> {
+    let c = read(text).map_err(|e| e.to_string())?;
+    crate::with_env!(c.env.as_str(), D => preflight_in::<D>(&c))
+        .unwrap_or_else(|| Err(format!("unknown env `{}`", c.env)))
+}
+
+fn preflight_in<D: Env + Sync + 'static>(c: &Curriculum) -> Result<usize, String>
+where
+    D::State: Clone + Send + Sync,
+    D::Task: 'static,
+{
+    let eval = super::run::parse_seeds(&c.eval_seeds).ok_or("bad eval_seeds")?;
+    let _ = replay_seeds(&eval);
+    let info = D::domain_info();
+    let mut s = Session::with_env(info.name);
+    let id = s.add_source("<curriculum>", "");
+    let full = match s.compile(id).program {
+        Some(p) => Vocabulary::new(&p.declarations, info),
+        None => return Err("the domain does not check".to_string()),
+    };
+    for step in &c.tasks {
+        D::task_from_name(&step.task).ok_or("unknown task")?;
+        let mut vocab = full.restrict(&step.predicates, &step.actions)?;
+        vocab.leave_out(&step.unobserved)?;
+        for also in &step.also {
+            D::task_from_name(&also.task).ok_or("unknown task")?;
+            super::run::parse_seeds(&also.seeds).ok_or("bad seeds")?;
+        }
+        if let Some(text) = &step.sketch {
+            let mut s = Session::with_env(info.name);
+            s.options.sketch = true;
+            let id = s.add_source("<sketch>", format!("import {};\n{text}", info.name));
+            let compiled = s.compile(id);
+            let p = compiled.program.ok_or("the sketch does not check")?;
+            let ends: Vec<_> = step
+                .lift
+                .iter()
+                .filter_map(|l| {
+                    let until = l.until.as_ref()?;
+                    full.instance_named(&format!("{until}({})", l.object))
+                })
+                .collect();
+            synth::sketch_from_ir_ending(&p, &vocab, &ends)
+                .map_err(|_| "the synthesizer cannot complete this sketch")?;
+        }
+        if let Some(l) = &step.lift {
+            let first = vocab.actions.first().map(|a| a.text.clone());
+            let source = format!("import {};\n{};\n", info.name, first.unwrap_or_default());
+            let module = lift::lift(&source, &l.how())?;
+            let mut s = Session::with_env(info.name);
+            let id = s.add_source("<lifted>", module);
+            let _ = s.compile(id);
+        }
+    }
+    Ok(c.tasks.len())
 }
 
 fn bad(ctx: &Ctx, msg: String, hint: &str) -> u8 {
@@ -387,8 +461,7 @@ where
                             let before = eval.clone().take(REPLAY).map(|s| D::at_seed(t, s));
                             synth::replay(&mut sk, &vocab, before);
                             if step.replay_here.unwrap_or(true) {
-                                let here = (eval.end..eval.end + REPLAY as u64)
-                                    .map(|s| D::at_seed(task, s));
+                                let here = replay_seeds(&eval).map(|s| D::at_seed(task, s));
                                 synth::replay(&mut sk, &vocab, here);
                             }
                             synth::assume_false(&mut sk, fresh);
@@ -660,4 +733,41 @@ where
         }
     }
     u8::from(failed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{preflight, replay_seeds, REPLAY};
+
+    #[test]
+    fn replay_seeds_follow_the_evaluation_seeds_and_stop_at_the_last_seed() {
+        assert_eq!(replay_seeds(&(1..1000)), 1000..1000 + REPLAY as u64);
+        // Evaluation seeds that end near the last seed: no overflow, fewer replay seeds.
+        assert_eq!(
+            replay_seeds(&(u64::MAX - 10..u64::MAX - 5)),
+            u64::MAX - 5..u64::MAX
+        );
+    }
+
+    #[test]
+    fn preflight_reads_the_shipped_curricula_and_rejects_bad_ones() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        for c in [
+            "programs/minigrid/curriculum.json",
+            "programs/ant/curriculum.json",
+        ] {
+            let text = std::fs::read_to_string(root.join(c)).unwrap();
+            assert!(
+                preflight(&text).is_ok_and(|n| n > 1),
+                "{c}: {:?}",
+                preflight(&text)
+            );
+        }
+        assert!(preflight("{\"env\": \"nowhere\", \"tasks\": []}").is_err());
+        let bad_task =
+            r#"{"env": "karel", "tasks": [{"task": "nope", "predicates": [], "actions": []}]}"#;
+        assert_eq!(preflight(bad_task), Err("unknown task".to_string()));
+        let bad_seeds = r#"{"env": "karel", "eval_seeds": "9..1", "tasks": []}"#;
+        assert_eq!(preflight(bad_seeds), Err("bad eval_seeds".to_string()));
+    }
 }

@@ -32,7 +32,8 @@ macro_rules! errln {
 
 mod check;
 mod convert;
-mod curriculum;
+#[doc(hidden)]
+pub mod curriculum;
 pub mod env;
 mod lsp;
 mod report;
