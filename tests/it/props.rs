@@ -286,11 +286,12 @@ fn print_cond(v: &Vocab, c: &Cond, l: &mut Layout<'_>, out: &mut String) {
 fn print_in(v: &Vocab, c: &Cond, l: &mut Layout<'_>, out: &mut String, ctx: Ctx) {
     // The parentheses the structure needs (`not` takes a primary; `or` binds looser than `and`;
     // a nested `and`/`or` of the same kind stays nested), and in messy layouts a few more.
-    let needed = match (ctx, c) {
-        (_, Cond::Const(_) | Cond::Lit(_) | Cond::Not(_)) | (Ctx::Alone, _) => false,
-        (Ctx::Or, Cond::And(_)) => false,
-        _ => true,
-    };
+    let needed = !matches!(
+        (ctx, c),
+        (_, Cond::Const(_) | Cond::Lit(_) | Cond::Not(_))
+            | (Ctx::Alone, _)
+            | (Ctx::Or, Cond::And(_))
+    );
     let extra = ctx != Ctx::Alone && l.pick(5) == 4;
     if needed || extra {
         out.push('(');
