@@ -133,3 +133,62 @@ fn fmt_inputs() {
         assert!(checked > 0, "{} checks in no domain", name(&f));
     }
 }
+
+/// A world read, written and read again is the same world (and the same text), for the domain its
+/// folder names.
+fn world_round_trip<D: regusc::cli::env::Env>(
+    text: &str,
+    write: impl Fn(&D::State) -> String,
+    what: &str,
+) where
+    D::State: Clone + Send + Sync + PartialEq + std::fmt::Debug,
+{
+    let Ok((w, _)) = D::parse_world(text, FileId(0)) else {
+        return;
+    };
+    let written = write(&w);
+    let (again, _) = D::parse_world(&written, FileId(0))
+        .unwrap_or_else(|e| panic!("{what}: its own output does not read: {e:?}"));
+    assert_eq!(w, again, "{what}: write → read changed the world");
+    assert_eq!(written, write(&again), "{what}");
+}
+
+#[test]
+fn world_inputs() {
+    use regusc::domains::{ant, fetch, highway, karel, minigrid};
+    let files = fixtures("world");
+    assert!(!files.is_empty());
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        let what = f.display().to_string();
+        let domain = f
+            .parent()
+            .and_then(|p| p.file_name())
+            .unwrap()
+            .to_string_lossy();
+        match domain.as_ref() {
+            "karel" => world_round_trip::<karel::Karel>(&text, karel::World::to_text, &what),
+            "minigrid" => {
+                world_round_trip::<minigrid::MiniGrid>(&text, minigrid::World::to_text, &what)
+            }
+            "highway" => {
+                world_round_trip::<highway::Highway>(&text, highway::World::to_text, &what)
+            }
+            "fetch" => world_round_trip::<fetch::Fetch>(&text, fetch::World::to_text, &what),
+            "ant" => world_round_trip::<ant::Ant>(&text, ant::World::to_text, &what),
+            other => panic!("{what}: no domain `{other}`"),
+        }
+    }
+}
+
+/// The maze's walls are corners, the file's are centres and half-extents: one that reads to
+/// corners the file form cannot give back exactly is settled where it can.
+#[test]
+fn an_ant_wall_that_rounds_reads_back_the_same() {
+    use regusc::domains::ant;
+    let path = crate::support::root().join("tests/fixtures/fuzz/world/ant/wall-rounding.world");
+    let text = std::fs::read_to_string(path).unwrap();
+    let w = ant::World::parse(&text).expect("the fixture reads");
+    let again = ant::World::parse(&w.to_text()).expect("its own output reads");
+    assert_eq!(w, again);
+}

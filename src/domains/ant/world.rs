@@ -174,6 +174,21 @@ impl IntoDiagnostic for WorldError {
 }
 
 /// A number as a world file writes it: the shortest text that reads back the same.
+/// A wall's corners where writing them back (`to_text`, as a centre and half-extents) reads to
+/// the same corners: the file's numbers are rounded through `x ± hx`, and writing the rounded
+/// corners' centre and half-extents can round them once more (write → read must be the identity).
+fn settled(mut r: Rect) -> Rect {
+    for _ in 0..8 {
+        let ((cx, cy), (hx, hy)) = (r.centre(), r.half());
+        let next = Rect::centred(cx, cy, hx, hy);
+        if next == r {
+            break;
+        }
+        r = next;
+    }
+    r
+}
+
 fn num(x: f64) -> String {
     format!("{x}")
 }
@@ -318,7 +333,7 @@ impl World {
                     let (x, y) = (coord(args[0])?, coord(args[1])?);
                     let hx = positive(args[2], "a wall half-extent")?;
                     let hy = positive(args[3], "a wall half-extent")?;
-                    walls.push(Rect::centred(x, y, hx, hy));
+                    walls.push(settled(Rect::centred(x, y, hx, hy)));
                 }
                 "area" => {
                     arity(
