@@ -27,9 +27,11 @@ for t in "${targets[@]}" seeds; do cp "$built/$t" "$bin/"; done
 rm -rf seeds
 nice -n 19 "$bin/seeds" .. seeds
 mkdir -p logs
-printf '%-12s %8s %12s %8s %8s %8s %8s %8s\n' target seconds execs exec/s cov ft corpus crashes
+printf '%-12s %8s %12s %8s %8s %8s %8s %8s\n' target seconds execs exec/s cov ft corpus 'new crashes'
 for t in "${targets[@]}"; do
     mkdir -p "corpus/$t" "artifacts/$t"
+    # Crashes of this run only: artifacts/ keeps the earlier runs' too.
+    stamp=$(mktemp)
     seeds=()
     [ -d "seeds/$t" ] && seeds=("seeds/$t")
     # One process fuzzing at a time (libFuzzer's fork mode with one job: the parent only merges),
@@ -47,6 +49,7 @@ for t in "${targets[@]}"; do
     ft=$(field ft)
     took=$(field time)
     corpus=$(find "corpus/$t" -type f | wc -l)
-    crashes=$(find "artifacts/$t" -type f | wc -l)
+    crashes=$(find "artifacts/$t" -type f -newer "$stamp" | wc -l)
+    rm -f "$stamp"
     printf '%-12s %8s %12s %8s %8s %8s %8s %8s\n' "$t" "$took" "$execs" "$eps" "$cov" "$ft" "$corpus" "$crashes"
 done
