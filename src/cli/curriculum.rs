@@ -47,7 +47,7 @@ pub struct CurriculumArgs {
     /// Seconds between two writes of a task's checkpoint (`DIR/<task>.checkpoint.json`, written
     /// while its search runs and when it is stopped, removed once the task is done; a rerun
     /// goes on from it) at least (default 30; 0: after every rollout).
-    #[arg(long, value_name = "SECS")]
+    #[arg(long, value_name = "SECS", value_parser = super::synth::parse_interval)]
     pub checkpoint_every: Option<f64>,
     /// Stop a task's search, as at its timeout, once the process holds this much memory (as
     /// `regusc synth --max-memory`: `512M`, `4G`).
@@ -121,6 +121,20 @@ struct Step {
     /// out of fuel.
     #[serde(default)]
     also: Vec<Also>,
+}
+
+impl Step {
+    /// The predicate instances whose truth ends this task's runs (its lift's `until`, of the
+    /// lifted object).
+    fn ends(&self, full: &Vocabulary) -> Vec<(crate::domain::Id, crate::ir::Args)> {
+        self.lift
+            .iter()
+            .filter_map(|l| {
+                let until = l.until.as_ref()?;
+                full.instance_named(&format!("{until}({})", l.object))
+            })
+            .collect()
+    }
 }
 
 #[derive(Deserialize, Debug)]
@@ -251,15 +265,7 @@ where
             let id = s.add_source("<sketch>", format!("import {};\n{text}", info.name));
             let compiled = s.compile(id);
             let p = compiled.program.ok_or("the sketch does not check")?;
-            let ends: Vec<_> = step
-                .lift
-                .iter()
-                .filter_map(|l| {
-                    let until = l.until.as_ref()?;
-                    full.instance_named(&format!("{until}({})", l.object))
-                })
-                .collect();
-            synth::sketch_from_ir_ending(&p, &vocab, &ends)
+            synth::sketch_from_ir_ending(&p, &vocab, &step.ends(&full))
                 .map_err(|_| "the synthesizer cannot complete this sketch")?;
         }
         if let Some(l) = &step.lift {
@@ -316,16 +322,6 @@ where
     // The skills lifted so far: procedure name → module path.
     let mut skills: Vec<(String, String)> = Vec::new();
     let mut rows = Vec::new();
-    if a.checkpoint_every
-        .is_some_and(|t| !(t.is_finite() && t >= 0.0))
-    {
-        print_plain(
-            ctx,
-            &Diagnostic::error("E0509", "bad --checkpoint-every")
-                .with_hint("give a number of seconds, 0 or more"),
-        );
-        return 2;
-    }
     let every = Duration::from_secs_f64(a.checkpoint_every.unwrap_or(30.0));
     let interrupt = super::synth::interrupt_flag();
     let memory = a
@@ -456,15 +452,7 @@ where
                     return 1;
                 };
                 // Reaching the goal ends this task's runs: the skills' stops there are dead.
-                let ends: Vec<_> = step
-                    .lift
-                    .iter()
-                    .filter_map(|l| {
-                        let until = l.until.as_ref()?;
-                        full.instance_named(&format!("{until}({})", l.object))
-                    })
-                    .collect();
-                match synth::sketch_from_ir_ending(&p, &vocab, &ends) {
+                match synth::sketch_from_ir_ending(&p, &vocab, &step.ends(&full)) {
                     Ok(mut sk) => {
                         // An earlier task's program: its conditions are those of its own task.
                         let earlier = step.start.as_ref().and_then(|s| {

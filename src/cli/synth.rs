@@ -203,7 +203,7 @@ pub struct SynthArgs {
     #[arg(long, value_name = "FILE")]
     pub checkpoint: Option<PathBuf>,
     /// Seconds between two checkpoint writes at least (default 30; 0: after every rollout).
-    #[arg(long, value_name = "SECS")]
+    #[arg(long, value_name = "SECS", value_parser = parse_interval)]
     pub checkpoint_every: Option<f64>,
     /// Go on with the search saved in a checkpoint, with the settings it was started with (give
     /// no other option), to the program the uninterrupted search finds; it checkpoints to FILE
@@ -372,16 +372,6 @@ where
         print_plain(
             ctx,
             &Diagnostic::error("E0509", "bad --cp").with_hint("give a number of 0 or more"),
-        );
-        return 2;
-    }
-    if a.checkpoint_every
-        .is_some_and(|t| !(t.is_finite() && t >= 0.0))
-    {
-        print_plain(
-            ctx,
-            &Diagnostic::error("E0509", "bad --checkpoint-every")
-                .with_hint("give a number of seconds, 0 or more"),
         );
         return 2;
     }
@@ -927,6 +917,14 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
         .unwrap_or_default();
     let text = format!("{}\n{body}", header.join("\n"));
     crate::fmt::format_source(&text).unwrap_or(text)
+}
+
+/// `--checkpoint-every`: a number of seconds, 0 or more.
+pub fn parse_interval(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        _ => Err(format!("`{s}`: give a number of seconds, 0 or more")),
+    }
 }
 
 /// `--max-memory`: a number of bytes, or with a unit (K, M, G, T: powers of 1024; `MB`,

@@ -1127,39 +1127,38 @@ fn search<D: Domain + Clone + Send + Sync>(
     let mut best_program = None;
     let mut elite = Elite::new(params.elite);
     let mut guard = 0;
-    // Where the search stands, for a checkpoint.
-    let state_of = |tree: &Tree,
-                    cache: &HashMap<Vec<Sk>, f64>,
-                    by_size: &std::collections::VecDeque<Vec<Sk>>,
-                    rollouts: usize,
-                    guard: usize,
-                    best: f64,
-                    best_program: &Option<Vec<Stmt>>,
-                    elite: &Elite| {
-        let (nodes, conditions) = tree.snapshot();
-        checkpoint::SearchState {
-            nodes,
-            conditions: conditions
-                .into_iter()
-                .map(|(l, v)| (l, checkpoint::F(v)))
-                .collect(),
-            cache: cache
-                .iter()
-                .map(|(k, v)| (k.clone(), checkpoint::F(*v)))
-                .collect(),
-            by_size: by_size.iter().cloned().collect(),
-            rollouts,
-            guard,
-            best: checkpoint::F(best),
-            best_program: best_program.clone(),
-            elite_capacity: elite.capacity,
-            elite: elite
-                .programs
-                .iter()
-                .map(|(m, p)| (checkpoint::F(*m), p.clone()))
-                .collect(),
-        }
-    };
+    // Offer where the search stands now as a checkpoint: between two rollouts, never after one
+    // the budget cut short.
+    macro_rules! checkpoint_here {
+        () => {
+            if let Some(offer) = offer_state.as_mut().filter(|_| !stop.now()) {
+                let (nodes, conditions) = tree.snapshot();
+                let state = checkpoint::SearchState {
+                    nodes,
+                    conditions: conditions
+                        .into_iter()
+                        .map(|(l, v)| (l, checkpoint::F(v)))
+                        .collect(),
+                    cache: cache
+                        .iter()
+                        .map(|(k, v)| (k.clone(), checkpoint::F(*v)))
+                        .collect(),
+                    by_size: by_size.iter().cloned().collect(),
+                    rollouts,
+                    guard,
+                    best: checkpoint::F(best),
+                    best_program: best_program.clone(),
+                    elite_capacity: elite.capacity,
+                    elite: elite
+                        .programs
+                        .iter()
+                        .map(|(m, p)| (checkpoint::F(*m), p.clone()))
+                        .collect(),
+                };
+                offer(state, rng, counters, log);
+            }
+        };
+    }
     let resuming = resume.is_some();
     if let Some(s) = resume {
         // Past the last round's sketch (checkpoints are taken after it).
@@ -1200,19 +1199,7 @@ fn search<D: Domain + Clone + Send + Sync>(
         elite.merge(c.elite);
         cache.insert(key.to_vec(), c.best);
         report(progress, rollouts, best, counters, started);
-        if let Some(offer) = offer_state.as_mut().filter(|_| !stop.now()) {
-            let s = state_of(
-                &tree,
-                &cache,
-                &by_size,
-                rollouts,
-                guard,
-                best,
-                &best_program,
-                &elite,
-            );
-            offer(s, rng, counters, log);
-        }
+        checkpoint_here!();
     }
     while rollouts < cfg.rollouts && guard < cfg.rollouts * 20 + 100 {
         guard += 1;
@@ -1267,20 +1254,7 @@ fn search<D: Domain + Clone + Send + Sync>(
                 tree.mark_exhausted(n);
             }
         }
-        // Between two rollouts: a state to go on from (not after one the budget cut short).
-        if let Some(offer) = offer_state.as_mut().filter(|_| !stop.now()) {
-            let s = state_of(
-                &tree,
-                &cache,
-                &by_size,
-                rollouts,
-                guard,
-                best,
-                &best_program,
-                &elite,
-            );
-            offer(s, rng, counters, log);
-        }
+        checkpoint_here!();
     }
     (None, best, best_program, elite, rollouts)
 }

@@ -169,8 +169,22 @@ fn resume_refuses_other_settings_and_files_that_are_not_checkpoints() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("takes the search's settings"), "{err}");
 
-    let out = regusc(&["synth", "--task", "maze", "--checkpoint-every", "-1"]);
-    assert_eq!(out.status.code(), Some(2));
+    // A negative or unreadable interval is refused before any search, by synth and curriculum.
+    for args in [
+        &["synth", "--task", "maze", "--checkpoint-every=-1"][..],
+        &[
+            "curriculum",
+            "x.json",
+            "--out",
+            "y",
+            "--checkpoint-every=soon",
+        ],
+    ] {
+        let out = regusc(args);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("give a number of seconds, 0 or more"), "{err}");
+    }
 }
 
 /// The curriculum resumes inside a task: a run killed while a task's search runs goes on from

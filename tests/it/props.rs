@@ -328,6 +328,20 @@ fn compile(env: &str, text: &str) -> Compiled {
     s.compile(id)
 }
 
+/// `prog` printed in the canonical layout, and checked (generated programs always check).
+fn canonical(v: &Vocab, prog: &[Stmt]) -> (String, regusc::ir::Program) {
+    let layout = &mut Layout {
+        choices: &[],
+        next: 0,
+        comments: false,
+    };
+    let text = print(v, prog, layout);
+    let p = compile(v.env, &text)
+        .program
+        .expect("a generated program checks");
+    (text, p)
+}
+
 /// A checked program's `Debug` form without its spans (`file@start..end`).
 fn meaning(c: &Compiled) -> String {
     let p = c.program.as_ref().expect("a checked program");
@@ -589,20 +603,8 @@ fn protocol<D: Env>(v: &Vocab, prog: &[Stmt], task: usize, seed: u64, limits: Li
 where
     D::State: Clone + Send + Sync,
 {
-    let text = print(
-        v,
-        prog,
-        &mut Layout {
-            choices: &[],
-            next: 0,
-            comments: false,
-        },
-    );
-    let compiled = compile(v.env, &text);
-    let p = compiled
-        .program
-        .as_ref()
-        .expect("a generated program checks");
+    let (text, p) = canonical(v, prog);
+    let p = &p;
     let tasks = D::tasks();
     let task = tasks[task % tasks.len()];
     let mut a = Logged::new(D::at_seed(task, seed));
@@ -703,20 +705,8 @@ fn exec_agrees<D: Env>(
 where
     D::State: Clone + Send + Sync,
 {
-    let text = print(
-        v,
-        prog,
-        &mut Layout {
-            choices: &[],
-            next: 0,
-            comments: false,
-        },
-    );
-    let compiled = compile(v.env, &text);
-    let p = compiled
-        .program
-        .as_ref()
-        .expect("a generated program checks");
+    let (text, p) = canonical(v, prog);
+    let p = &p;
     let vocab = Vocabulary::new(&p.declarations, D::domain_info());
     let Ok(mut sketch) = synth::sketch_from_ir(p, &vocab) else {
         return false;
