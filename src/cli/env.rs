@@ -29,6 +29,22 @@ where
 
     /// A seeded initial state as a world file (without the comment line).
     fn world_text(task: Self::Task, seed: u64) -> String;
+
+    /// An episode of `task` whose seeded worlds have side `side`, border included (`--size`), for
+    /// the tasks whose generator draws other sizes; otherwise E0513.
+    fn with_size(task: Self::Task, side: usize) -> Result<Self, Diagnostic> {
+        Err(size_error(
+            Self::domain_info().name,
+            Self::task_name(task),
+            side,
+            None,
+        ))
+    }
+
+    /// A seeded initial state of side `side` as a world file (see [`Env::with_size`]).
+    fn world_text_sized(task: Self::Task, seed: u64, side: usize) -> Result<String, Diagnostic> {
+        Self::with_size(task, side).map(|_| Self::world_text(task, seed))
+    }
     fn parse_world(text: &str, file: FileId) -> Result<(Self::State, Self::Spans), Diagnostic>;
     /// The task to run a world with (`flag`, else the world's `task` line, else `stem`), checked
     /// against what the task needs.
@@ -56,5 +72,40 @@ where
     /// The synthesizer's settings for a task (the artifact's, where it has them).
     fn synth_config(_task: Self::Task) -> crate::synth::Config {
         crate::synth::Config::default()
+    }
+}
+
+/// An episode of `task`, at side `size` if given (`--size`).
+pub fn episode<D: Env>(task: D::Task, size: Option<usize>) -> Result<D, Diagnostic>
+where
+    D::State: Clone + Send + Sync,
+{
+    match size {
+        None => Ok(D::new(task)),
+        Some(n) => D::with_size(task, n),
+    }
+}
+
+/// E0513: `task` of `domain` cannot draw worlds of side `side`. `range` is the sides it can
+/// draw, if it draws any other than its default.
+pub fn size_error(
+    domain: &str,
+    task: &str,
+    side: usize,
+    range: Option<(usize, usize)>,
+) -> Diagnostic {
+    match range {
+        Some((lo, hi)) => Diagnostic::error(
+            "E0513",
+            format!("task `{task}` cannot draw worlds of side {side}"),
+        )
+        .with_hint(format!("give a side from {lo} to {hi} (border included)")),
+        None => Diagnostic::error(
+            "E0513",
+            format!("task `{task}` of `{domain}` draws worlds of one size only"),
+        )
+        .with_hint(
+            "`--size` applies to Karel's stairClimber, fourCorners, topOff, maze, harvester and seeder",
+        ),
     }
 }

@@ -29,6 +29,10 @@ pub struct RunArgs {
     /// Start from a world file instead of a seeded initial state.
     #[arg(long, value_name = "WORLD")]
     pub world: Option<PathBuf>,
+    /// Draw the seeded world at this side, border included, with the fuel scaled to the area
+    /// (Karel's stairClimber, fourCorners, topOff, maze, harvester and seeder).
+    #[arg(long, value_name = "N", conflicts_with = "world")]
+    pub size: Option<usize>,
     /// Draw the world in the terminal after each step.
     #[arg(long)]
     pub render: bool,
@@ -64,6 +68,10 @@ pub struct EvalArgs {
     /// World files, or folders of them, to evaluate on instead of seeds.
     #[arg(long, value_name = "PATH", num_args = 1..)]
     pub worlds: Vec<PathBuf>,
+    /// Draw the seeded worlds at this side, border included, with the fuel scaled to the area
+    /// (Karel's stairClimber, fourCorners, topOff, maze, harvester and seeder).
+    #[arg(long, value_name = "N", conflicts_with = "worlds")]
+    pub size: Option<usize>,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -272,7 +280,13 @@ where
             None => return no_task::<D>(ctx),
         },
     };
-    let mut env = D::new(task);
+    let mut env = match super::env::episode::<D>(task, a.size) {
+        Ok(e) => e,
+        Err(d) => {
+            print_plain(ctx, &d);
+            return 2;
+        }
+    };
     env.set_recording(a.render || a.svg.is_some());
     match &world {
         Some((w, _, _)) => env.reset_state(w),
@@ -506,6 +520,13 @@ where
         Some(t) => t,
         None => return no_task::<D>(ctx),
     };
+    if let Err(d) = super::env::episode::<D>(task, a.size) {
+        print_plain(ctx, &d);
+        return 2;
+    }
+    // Checked above: every worker's episode is drawn at the same side.
+    let size = a.size;
+    let fresh = move || super::env::episode::<D>(task, size).unwrap_or_else(|_| D::new(task));
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(a.threads.unwrap_or(0))
         .build()
@@ -522,23 +543,20 @@ where
     let outcomes: Vec<Outcome> = pool.install(|| {
         starts
             .par_iter()
-            .map_init(
-                || D::new(task),
-                |k, st| {
-                    match st {
-                        Start::Seed(seed) => k.reset_seed(*seed),
-                        Start::World(i) => k.reset_state(&worlds[*i].0),
-                    }
-                    eval::run(&program, k, Limits::default())
-                },
-            )
+            .map_init(fresh, |k, st| {
+                match st {
+                    Start::Seed(seed) => k.reset_seed(*seed),
+                    Start::World(i) => k.reset_state(&worlds[*i].0),
+                }
+                eval::run(&program, k, Limits::default())
+            })
             .collect()
     });
     let judge = D::new(task);
     let stats = Stats::of(&outcomes, |o| judge.success(o.reward, o.terminated_by));
     if let Some(path) = &a.report {
         let start = |i: usize, record: bool| {
-            let mut k = D::new(task);
+            let mut k = fresh();
             k.set_recording(record);
             match &starts[i] {
                 Start::Seed(seed) => k.reset_seed(*seed),

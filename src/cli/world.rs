@@ -17,6 +17,10 @@ pub struct WorldArgs {
     /// The seed of the initial state.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// Draw the world at this side, border included; its `max_steps` line is the task's fuel
+    /// scaled to the area (Karel's stairClimber, fourCorners, topOff, maze, harvester and seeder).
+    #[arg(long, value_name = "N")]
+    pub size: Option<usize>,
     /// Write to this file instead of stdout.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -36,11 +40,22 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
+    let body = match a.size {
+        None => D::world_text(task, a.seed),
+        Some(n) => match D::world_text_sized(task, a.seed, n) {
+            Ok(t) => t,
+            Err(d) => {
+                print_plain(ctx, &d);
+                return 2;
+            }
+        },
+    };
+    let size = a.size.map(|n| format!(", side {n}")).unwrap_or_default();
     let text = format!(
-        "// initial state of task {}, seed {}, drawn by regusc\n{}",
+        "// initial state of task {}, seed {}{size}, drawn by regusc\n{}",
         D::task_name(task),
         a.seed,
-        D::world_text(task, a.seed)
+        body
     );
     match &a.out {
         Some(path) => {

@@ -1110,3 +1110,105 @@ fn fetch_worlds_pictures_and_diagnostics_through_the_binary() {
         "{err}"
     );
 }
+
+#[test]
+fn karel_worlds_of_other_sizes() {
+    // `world --size` writes a larger world whose fuel is scaled to the area, and `run --world`
+    // reads it back to the same episode `run --size` draws.
+    let o = regusc(&["world", "--task", "maze", "--seed", "3", "--size", "16"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(text.contains("max_steps 545"), "{text}");
+    assert_eq!(
+        text.lines()
+            .filter(|l| l.len() == 16 && l.starts_with('#'))
+            .count(),
+        16,
+        "{text}"
+    );
+    let d = crate::support::scratch("cli", "sized");
+    let world = crate::support::write(&d, "m16.world", &text);
+    let from_world = regusc(&[
+        "run",
+        "programs/karel/maze.regus",
+        "--env",
+        "karel",
+        "--world",
+        &world,
+        "--format",
+        "json",
+    ]);
+    let from_size = regusc(&[
+        "run",
+        "programs/karel/maze.regus",
+        "--env",
+        "karel",
+        "--task",
+        "maze",
+        "--seed",
+        "3",
+        "--size",
+        "16",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&from_size), 0, "{}", stderr(&from_size));
+    assert_eq!(json(&from_world)["steps"], json(&from_size)["steps"]);
+    assert_eq!(json(&from_size)["reward"], 1.0);
+    // The library's wall follower solves mazes three times the default side.
+    let o = regusc(&[
+        "eval",
+        "programs/karel/maze.regus",
+        "--env",
+        "karel",
+        "--task",
+        "maze",
+        "--size",
+        "24",
+        "--seeds",
+        "0..50",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert_eq!(json(&o)["success_rate"], 1.0);
+    // Fixed layouts and sides out of range are E0513 (a usage error, exit 2).
+    for (task, size, message) in [
+        ("doorKey", "16", "draws worlds of one size only"),
+        ("maze", "4", "cannot draw worlds of side 4"),
+        ("seeder", "65", "cannot draw worlds of side 65"),
+    ] {
+        let o = regusc(&["world", "--task", task, "--size", size]);
+        assert_eq!(code(&o), 2, "{task} {size}");
+        assert!(
+            stderr(&o).contains("E0513") && stderr(&o).contains(message),
+            "{}",
+            stderr(&o)
+        );
+        let o = regusc(&[
+            "eval",
+            &format!("programs/karel/{task}.regus"),
+            "--env",
+            "karel",
+            "--task",
+            task,
+            "--size",
+            size,
+            "--seeds",
+            "0..3",
+        ]);
+        assert_eq!(code(&o), 2, "{task} {size}");
+        assert!(stderr(&o).contains("E0513"), "{}", stderr(&o));
+    }
+    let o = regusc(&[
+        "world",
+        "--env",
+        "minigrid",
+        "--task",
+        "doorKey8x8",
+        "--size",
+        "10",
+    ]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("E0513"), "{}", stderr(&o));
+}

@@ -29,6 +29,21 @@ impl Env for karel::Karel {
     fn world_text(task: karel::Task, seed: u64) -> String {
         task.generate(seed).to_text()
     }
+    fn with_size(task: karel::Task, side: usize) -> Result<Self, Diagnostic> {
+        karel::Karel::with_side(task, side).map_err(|e| {
+            let range = match e {
+                karel::tasks::SideError::Fixed => None,
+                karel::tasks::SideError::OutOfRange => {
+                    Some((karel::tasks::MIN_SIDE, karel::tasks::MAX_SIDE))
+                }
+            };
+            crate::cli::env::size_error("karel", task.name(), side, range)
+        })
+    }
+    fn world_text_sized(task: karel::Task, seed: u64, side: usize) -> Result<String, Diagnostic> {
+        Self::with_size(task, side)?;
+        Ok(task.generate_at(seed, Some(side)).to_text())
+    }
     fn parse_world(
         text: &str,
         file: FileId,

@@ -217,6 +217,8 @@ pub struct Karel {
     frames: Option<Vec<World>>,
     /// The reward at which a run stops as `goal` (1.0; the synthesizer may set a sub-goal).
     goal: f64,
+    /// The side of the seeded worlds (`--size`; `None`: the task's default).
+    side: Option<usize>,
 }
 
 impl Karel {
@@ -234,9 +236,25 @@ impl Karel {
             world_max_steps: None,
             frames: None,
             goal: 1.0,
+            side: None,
         };
         k.reset_seed(0);
         k
+    }
+
+    /// The domain for `task` drawing its seeded worlds at side `side` (border included; the fuel
+    /// scaled to the area, [`Task::max_steps_at`]), reset to seed 0.
+    pub fn with_side(task: Task, side: usize) -> Result<Karel, tasks::SideError> {
+        task.check_side(side)?;
+        let mut k = Karel::new(task);
+        k.side = Some(side);
+        k.reset_seed(0);
+        Ok(k)
+    }
+
+    /// The side of the seeded worlds, if set (`--size`).
+    pub fn side(&self) -> Option<usize> {
+        self.side
     }
 
     pub fn task(&self) -> Task {
@@ -310,7 +328,7 @@ impl Domain for Karel {
     }
 
     fn reset_seed(&mut self, seed: u64) {
-        let w = self.task.generate(seed);
+        let w = self.task.generate_at(seed, self.side);
         self.reset_state(&w);
     }
 

@@ -33,6 +33,20 @@ const CLEAN_HOUSE_MAP: [&str; 14] = [
 const CLEAN_HOUSE_EXCLUDED: [(usize, usize); 6] =
     [(1, 13), (2, 12), (3, 10), (4, 11), (5, 11), (6, 10)];
 
+/// The smallest side `--size` accepts.
+pub const MIN_SIDE: usize = 5;
+/// The largest side `--size` accepts.
+pub const MAX_SIDE: usize = 64;
+
+/// Why a task cannot draw worlds of a side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SideError {
+    /// Its layout is fixed (cleanHouse, doorKey).
+    Fixed,
+    /// The side is outside `MIN_SIDE..=MAX_SIDE`.
+    OutOfRange,
+}
+
 /// doorKey's door: the wall cells that open when the key is picked up.
 pub const DOOR_CELLS: [(usize, usize); 2] = [(2, 4), (3, 4)];
 
@@ -55,50 +69,104 @@ impl Task {
         }
     }
 
+    /// The default side of the worlds of the tasks whose generator draws other sizes too
+    /// (stairClimber, fourCorners, topOff, maze, harvester, seeder), border included; `None` for
+    /// the fixed layouts (cleanHouse's map, doorKey's rooms).
+    pub fn default_side(self) -> Option<usize> {
+        match self {
+            Task::StairClimber | Task::FourCorners | Task::TopOff | Task::Harvester => Some(12),
+            Task::Maze | Task::Seeder => Some(8),
+            Task::CleanHouse | Task::DoorKey => None,
+        }
+    }
+
+    /// Whether `side` is a size this task's generator draws: a task that scales, and a side in
+    /// [`MIN_SIDE`]`..=`[`MAX_SIDE`].
+    pub fn check_side(self, side: usize) -> Result<(), SideError> {
+        if self.default_side().is_none() {
+            Err(SideError::Fixed)
+        } else if !(MIN_SIDE..=MAX_SIDE).contains(&side) {
+            Err(SideError::OutOfRange)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The fuel of worlds of side `side`: the default fuel scaled by the ratio of the inner areas
+    /// (the cells inside the border), rounded up; the default fuel at the default side.
+    pub fn max_steps_at(self, side: usize) -> u64 {
+        let base = self.max_steps();
+        match self.default_side() {
+            Some(d) if side != d => {
+                let inner = |n: usize| (n.saturating_sub(2) as u64).pow(2).max(1);
+                (base * inner(side)).div_ceil(inner(d))
+            }
+            _ => base,
+        }
+    }
+
     /// The initial state for `seed`, drawn from the task's distribution (`spec/karel.md`, "Tasks"). The
     /// stream is ChaCha8 seeded with `seed`, the same on every platform. The world names its task and sets
     /// no `max_steps`.
     pub fn generate(self, seed: u64) -> World {
+        self.generate_at(seed, self.default_side())
+    }
+
+    /// The initial state for `seed` in a world of side `side` (`None` or a fixed-layout task: the
+    /// default). At the default side this is [`Task::generate`], draw for draw; at another side the
+    /// same layout is drawn larger or smaller (the stairs, the room, the bottom row, the maze's
+    /// lattice grow with the side) and the world's `max_steps` is [`Task::max_steps_at`]. A side
+    /// that [`Task::check_side`] refuses is clamped into range.
+    pub fn generate_at(self, seed: u64, side: Option<usize>) -> World {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let default = self.default_side();
+        let n = match (side, default) {
+            (Some(n), Some(_)) => n.clamp(MIN_SIDE, MAX_SIDE),
+            (_, d) => d.unwrap_or(0),
+        };
         let mut w = match self {
-            Task::StairClimber => gen_stair_climber(&mut rng),
+            Task::StairClimber => gen_stair_climber(&mut rng, n),
             Task::FourCorners => {
-                let mut w = World::new(12, 12);
-                w.set_hero(10, 2, Dir::East);
+                let mut w = World::new(n, n);
+                w.set_hero(n - 2, 2, Dir::East);
                 w
             }
             Task::TopOff => {
-                let mut w = World::new(12, 12);
-                w.set_hero(10, 1, Dir::East);
-                for c in 1..=9 {
+                let mut w = World::new(n, n);
+                w.set_hero(n - 2, 1, Dir::East);
+                for c in 1..=n - 3 {
                     if rng.random::<f64>() < 0.1 {
-                        w.set_markers(10, c, 1);
+                        w.set_markers(n - 2, c, 1);
                     }
                 }
                 w
             }
-            Task::Maze => gen_maze(&mut rng),
+            Task::Maze => gen_maze(&mut rng, n),
             Task::CleanHouse => gen_clean_house(&mut rng),
             Task::Harvester => {
-                let mut w = World::new(12, 12);
-                w.set_hero(10, 1, Dir::East);
-                for r in 1..=10 {
-                    for c in 1..=10 {
+                let mut w = World::new(n, n);
+                w.set_hero(n - 2, 1, Dir::East);
+                for r in 1..=n - 2 {
+                    for c in 1..=n - 2 {
                         w.set_markers(r, c, 1);
                     }
                 }
                 w
             }
             Task::Seeder => {
-                let mut w = World::new(8, 8);
-                let cell = below(&mut rng, 36);
+                let mut w = World::new(n, n);
+                let inner = n - 2;
+                let cell = below(&mut rng, inner * inner);
                 let facing = random_dir(&mut rng);
-                w.set_hero(1 + cell / 6, 1 + cell % 6, facing);
+                w.set_hero(1 + cell / inner, 1 + cell % inner, facing);
                 w
             }
             Task::DoorKey => gen_door_key(&mut rng),
         };
         w.task = Some(self);
+        if default.is_some_and(|d| d != n) {
+            w.max_steps = Some(self.max_steps_at(n));
+        }
         w
     }
 
@@ -225,30 +293,34 @@ fn sample_in_place<T>(items: &mut [T], k: usize, rng: &mut ChaCha8Rng) {
     }
 }
 
-/// The ten stair cells `(11 − i, i)`, i = 1..10, lowest first.
+/// The ten stair cells `(11 − i, i)`, i = 1..10, lowest first (the default 12×12 world).
 pub fn stair_cells() -> [(usize, usize); 10] {
     let mut out = [(0, 0); 10];
-    for (k, cell) in out.iter_mut().enumerate() {
-        let i = k + 1;
-        *cell = (11 - i, i);
+    for (k, cell) in stair_cells_at(12).into_iter().enumerate().take(10) {
+        out[k] = cell;
     }
     out
 }
 
-fn stair_walls() -> World {
-    let mut w = World::new(12, 12);
-    for c in 2..=11 {
-        w.set_wall(12 - c, c, true);
-        w.set_wall(13 - c, c, true);
+/// The stair cells of a world of side `n`: `(n − 1 − i, i)`, i = 1..n − 2, lowest first.
+pub fn stair_cells_at(n: usize) -> Vec<(usize, usize)> {
+    (1..=n.saturating_sub(2)).map(|i| (n - 1 - i, i)).collect()
+}
+
+fn stair_walls(n: usize) -> World {
+    let mut w = World::new(n, n);
+    for c in 2..n {
+        w.set_wall(n - c, c, true);
+        w.set_wall(n + 1 - c, c, true);
     }
     w
 }
 
-fn gen_stair_climber(rng: &mut ChaCha8Rng) -> World {
-    let mut w = stair_walls();
-    let cells = stair_cells();
-    let a = below(rng, 10);
-    let mut b = below(rng, 9);
+fn gen_stair_climber(rng: &mut ChaCha8Rng, n: usize) -> World {
+    let mut w = stair_walls(n);
+    let cells = stair_cells_at(n);
+    let a = below(rng, cells.len());
+    let mut b = below(rng, cells.len().saturating_sub(1));
     if b >= a {
         b += 1;
     }
@@ -260,8 +332,8 @@ fn gen_stair_climber(rng: &mut ChaCha8Rng) -> World {
     w
 }
 
-fn gen_maze(rng: &mut ChaCha8Rng) -> World {
-    let mut w = World::new(8, 8);
+fn gen_maze(rng: &mut ChaCha8Rng, n: usize) -> World {
+    let mut w = World::new(n, n);
     for (r, c) in w.cells().collect::<Vec<_>>() {
         w.set_wall(r, c, true);
     }
@@ -269,8 +341,9 @@ fn gen_maze(rng: &mut ChaCha8Rng) -> World {
     // inside the border: pop a cell, shuffle its neighbours, and claim every unvisited one (carve the
     // cell between, mark it visited, push it). Claiming at push time, not at pop time, is what makes the
     // artifact's mazes (the root always has two children); a classic backtracker draws other trees.
-    let start = (6usize, 1usize);
-    let inside = |r: isize, c: isize| r > 0 && c > 0 && r < 7 && c < 7;
+    let start = (n - 2, 1usize);
+    let last = n as isize - 1;
+    let inside = |r: isize, c: isize| r > 0 && c > 0 && r < last && c < last;
     let mut visited = vec![start];
     let mut stack = vec![start];
     w.set_wall(start.0, start.1, false);

@@ -370,3 +370,131 @@ fn task_requirements() {
     let (w, s) = parse(door_ok);
     assert_eq!(Task::DoorKey.check_world(&w, &s), Ok(()));
 }
+
+/// Every open cell reachable from `from`, and the number of links between open neighbours.
+fn component(w: &World, from: (usize, usize)) -> (BTreeSet<(usize, usize)>, usize) {
+    let mut seen = BTreeSet::from([from]);
+    let mut queue = VecDeque::from([from]);
+    while let Some((r, c)) = queue.pop_front() {
+        for (nr, nc) in [(r - 1, c), (r + 1, c), (r, c - 1), (r, c + 1)] {
+            if !w.is_wall(nr, nc) && seen.insert((nr, nc)) {
+                queue.push_back((nr, nc));
+            }
+        }
+    }
+    let links = seen
+        .iter()
+        .map(|&(r, c)| {
+            usize::from(seen.contains(&(r + 1, c))) + usize::from(seen.contains(&(r, c + 1)))
+        })
+        .sum();
+    (seen, links)
+}
+
+#[test]
+fn sized_worlds_grow_the_layout_and_the_fuel() {
+    let scalable = [
+        Task::StairClimber,
+        Task::FourCorners,
+        Task::TopOff,
+        Task::Maze,
+        Task::Harvester,
+        Task::Seeder,
+    ];
+    for t in Task::ALL {
+        assert_eq!(
+            t.default_side().is_some(),
+            scalable.contains(&t),
+            "{}",
+            t.name()
+        );
+    }
+    assert_eq!(Task::CleanHouse.check_side(20), Err(SideError::Fixed));
+    assert_eq!(Task::DoorKey.check_side(8), Err(SideError::Fixed));
+    assert_eq!(
+        Task::Maze.check_side(MIN_SIDE - 1),
+        Err(SideError::OutOfRange)
+    );
+    assert_eq!(
+        Task::Maze.check_side(MAX_SIDE + 1),
+        Err(SideError::OutOfRange)
+    );
+    // The fuel scales with the inner area, rounded up.
+    assert_eq!(Task::Maze.max_steps_at(8), 100);
+    assert_eq!(Task::Maze.max_steps_at(16), 545); // 100 × 14² / 6²
+    assert_eq!(Task::Harvester.max_steps_at(24), 4840); // 1000 × 22² / 10²
+    assert_eq!(Task::StairClimber.max_steps_at(36), 1156);
+    for t in scalable {
+        let d = t.default_side().unwrap_or(0);
+        for seed in 0..40 {
+            assert_eq!(
+                t.generate_at(seed, Some(d)),
+                t.generate(seed),
+                "default side"
+            );
+            assert_eq!(t.generate_at(seed, None), t.generate(seed));
+        }
+        for n in [MIN_SIDE, 9, 16, 24, 37, MAX_SIDE] {
+            for seed in 0..20 {
+                let w = t.generate_at(seed, Some(n));
+                let at = format!("{} side {n} seed {seed}", t.name());
+                assert_eq!((w.rows(), w.cols()), (n, n), "{at}");
+                assert_eq!(
+                    w.max_steps,
+                    Some(t.max_steps_at(n)).filter(|_| n != d),
+                    "{at}"
+                );
+                let spans = WorldSpans::none(FileId(0));
+                assert_eq!(w.validate(&spans), Ok(()), "{at}");
+                assert_eq!(t.check_world(&w, &spans), Ok(()), "{at}");
+                assert_eq!(World::parse(&w.to_text(), FileId(0)), Ok(w.clone()), "{at}");
+                let (hr, hc, facing) = w.hero();
+                match t {
+                    Task::StairClimber => {
+                        let stairs = stair_cells_at(n);
+                        assert_eq!(stairs.len(), n - 2);
+                        let hero = stairs.iter().position(|&p| p == (hr, hc));
+                        let goal = marked(&w)
+                            .first()
+                            .and_then(|g| stairs.iter().position(|p| p == g));
+                        assert!(hero.is_some() && goal.is_some() && hero < goal, "{at}");
+                        assert_eq!(facing, Dir::East);
+                    }
+                    Task::FourCorners => assert_eq!((hr, hc, facing), (n - 2, 2, Dir::East)),
+                    Task::TopOff => {
+                        assert_eq!((hr, hc), (n - 2, 1));
+                        assert!(
+                            marked(&w)
+                                .iter()
+                                .all(|&(r, c)| r == n - 2 && (1..=n - 3).contains(&c)),
+                            "{at}"
+                        );
+                    }
+                    Task::Harvester => assert_eq!(marked(&w).len(), (n - 2) * (n - 2), "{at}"),
+                    Task::Seeder => {
+                        assert!((1..n - 1).contains(&hr) && (1..n - 1).contains(&hc), "{at}");
+                        assert!(marked(&w).is_empty());
+                    }
+                    Task::Maze => {
+                        assert_eq!((hr, hc), (n - 2, 1));
+                        // A perfect maze: every open cell reachable from the start, and a tree
+                        // (one link fewer than cells), over the lattice of every second cell.
+                        let open = open_cells(&w);
+                        let (seen, links) = component(&w, (hr, hc));
+                        assert_eq!(seen.len(), open.len(), "{at}: not connected");
+                        assert_eq!(links + 1, open.len(), "{at}: not a tree");
+                        let lattice = (n - 1) / 2;
+                        assert_eq!(open.len(), 2 * lattice * lattice - 1, "{at}");
+                        assert_eq!(marked(&w).len(), 1);
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    // Larger mazes are of many shapes (the default side draws 6).
+    let shapes: BTreeSet<_> = (0..200)
+        .map(|s| open_cells(&Task::Maze.generate_at(s, Some(16))))
+        .collect();
+    assert!(shapes.len() > 190, "{}", shapes.len());
+}
