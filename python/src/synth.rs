@@ -423,9 +423,13 @@ where
 
     let make = |seed: u64| D::synth_start(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
-        search::validate(Session::with_env(info.name), source, seeds, &|| {
-            D::new(task)
-        })
+        search::validate_with(
+            Session::with_env(info.name),
+            source,
+            seeds,
+            &|| D::new(task),
+            &|d: &mut D, seed| d.synth_reset(seed),
+        )
     };
     let mut curve = Vec::new();
     let (result, signal) = py.detach(|| {

@@ -66,7 +66,16 @@ where
 
     /// The initial state of search seed `seed` of `task` (the highway search mixes densities).
     fn synth_start(task: Self::Task, seed: u64) -> Self {
-        Self::at_seed(task, seed)
+        let mut d = Self::new(task);
+        d.synth_reset(seed);
+        d
+    }
+
+    /// Reset to the synthesizer's held-out or search seed `seed`: the seeded state, except for
+    /// the seeds on which the domain's search draws other worlds (Karel's larger worlds,
+    /// `synth::Config::larger`).
+    fn synth_reset(&mut self, seed: u64) {
+        self.reset_seed(seed);
     }
 
     /// The synthesizer's settings for a task (the artifact's, where it has them).

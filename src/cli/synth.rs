@@ -63,6 +63,12 @@ pub struct SynthArgs {
     /// Held-out seeds a solution is validated on (disjoint from the search seeds).
     #[arg(long, default_value_t = 1000)]
     pub holdout: u64,
+    /// Held-out worlds larger than the default a solution must also solve: seeds 300000.. at
+    /// twice (even seeds) and three times (odd seeds) the default side, with the fuel scaled
+    /// to the area (default 100 for Karel's stairClimber, fourCorners, topOff, maze, harvester
+    /// and seeder, 0 otherwise; 0: none). The first that fails joins the search seeds.
+    #[arg(long, value_name = "N")]
+    pub larger: Option<u64>,
     /// Rounds of: validate, add a failing held-out seed to the search seeds, search again.
     #[arg(long, default_value_t = 20)]
     pub rounds: usize,
@@ -491,6 +497,8 @@ where
         timeout: a.timeout.map(Duration::from_secs_f64),
         holdout: a.holdout,
         holdout_start: 100_000,
+        larger: a.larger.unwrap_or(defaults.larger),
+        larger_start: defaults.larger_start,
         rounds: a.rounds,
         sketch,
         // The artifact reaches doorKey's key (0.5) first, then the target.
@@ -540,9 +548,13 @@ where
     };
     let make = |seed: u64| D::synth_start(task, seed);
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
-        synth::validate(Session::with_env(info.name), source, seeds, &|| {
-            D::new(task)
-        })
+        synth::validate_with(
+            Session::with_env(info.name),
+            source,
+            seeds,
+            &|| D::new(task),
+            &|d: &mut D, seed| d.synth_reset(seed),
+        )
     };
     let show = std::io::stderr().is_terminal() && a.format == Format::Human;
     let mut curve = Curve::default();
@@ -659,6 +671,12 @@ where
                     "counted": v.counted,
                     "mean_reward": v.mean_reward,
                     "success_rate": v.success_rate,
+                    "larger": v.larger.as_ref().map(|l| json!({
+                        "seeds": format!("{}..{}", l.seeds.start, l.seeds.end),
+                        "counted": l.counted,
+                        "mean_reward": l.mean_reward,
+                        "success_rate": l.success_rate,
+                    })),
                 })),
                 "wall_seconds": result.elapsed.as_secs_f64(),
                 "programs_evaluated": result.counters.programs,
@@ -883,16 +901,26 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
                 v.success_rate * 100.0,
                 v.mean_reward
             ));
-            if let Some(rate) = r.enough.filter(|_| v.success_rate < 1.0) {
+            if let Some(l) = &v.larger {
+                header.push(format!(
+                    "// Held-out seeds {}..{} of larger worlds (twice and three times the default side): success {:.1}%, mean reward {:.3}.",
+                    l.seeds.start,
+                    l.seeds.end,
+                    l.success_rate * 100.0,
+                    l.mean_reward
+                ));
+            }
+            let all = v.overall_success();
+            if let Some(rate) = r.enough.filter(|_| all < 1.0) {
                 header.push(format!(
                     "// ACCEPTED at {:.0}% or more of the held-out seeds (`--enough {rate}`); it fails on held-out seed {}.",
                     rate * 100.0,
-                    v.first_failure.unwrap_or_default()
+                    v.first_failing().unwrap_or_default()
                 ));
-            } else if v.success_rate < 1.0 {
+            } else if all < 1.0 {
                 header.push(format!(
                     "// NOT GENERAL: it fails on held-out seed {}, and no later round did better{stopped}.",
-                    v.first_failure.unwrap_or_default()
+                    v.first_failing().unwrap_or_default()
                 ));
             }
         }

@@ -257,7 +257,7 @@ fn summary(out: &mut String, p: &Page<'_>) {
         Some(s) => {
             let r = s.result;
             let (status, class) = match (&r.source, &r.validation) {
-                (Some(_), Some(v)) if !s.maximize && v.success_rate < 1.0 => {
+                (Some(_), Some(v)) if !s.maximize && v.overall_success() < 1.0 => {
                     ("not general", "warn")
                 }
                 (Some(_), _) => ("found", "good"),

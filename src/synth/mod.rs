@@ -62,6 +62,13 @@ pub struct Config {
     /// Held-out seeds `holdout_start..holdout_start + holdout` a solution is validated on.
     pub holdout: u64,
     pub holdout_start: u64,
+    /// Held-out seeds `larger_start..larger_start + larger` on which the domain draws larger
+    /// worlds than its default (Karel: twice and three times the default side for the tasks
+    /// whose generator scales, [`crate::domains::karel::synth::side_for`]). A solution must
+    /// succeed on them too; the first that fails joins the search seeds as a held-out seed does.
+    /// 0: none.
+    pub larger: u64,
+    pub larger_start: u64,
     /// Rounds of "validate, add a failing held-out seed to the search seeds, search again".
     pub rounds: usize,
     /// The held-out success that ends the rounds (`None`: every held-out seed). A task whose
@@ -171,6 +178,11 @@ impl Config {
         self.holdout_start..self.holdout_start + self.holdout
     }
 
+    /// The held-out seeds of larger worlds (empty unless `larger`).
+    pub fn larger_range(&self) -> std::ops::Range<u64> {
+        self.larger_start..self.larger_start + self.larger
+    }
+
     /// The seeds goals are checked on: between the search seeds, never held-out ones.
     pub fn select_range(&self) -> std::ops::Range<u64> {
         self.select_start..self.select_start + self.select
@@ -195,6 +207,8 @@ impl Default for Config {
             timeout: None,
             holdout: 1000,
             holdout_start: 100_000,
+            larger: 0,
+            larger_start: 300_000,
             rounds: 20,
             sketch: None,
             sub_goals: Vec::new(),
@@ -308,6 +322,31 @@ pub struct Validation {
     #[serde(with = "checkpoint::bits")]
     pub success_rate: f64,
     pub first_failure: Option<u64>,
+    /// The same figures on the held-out seeds of larger worlds (`Config::larger`), if any.
+    #[serde(default)]
+    pub larger: Option<Box<Validation>>,
+}
+
+impl Validation {
+    /// The share of every counted held-out seed, larger worlds included, that succeeded.
+    pub fn overall_success(&self) -> f64 {
+        let (mut good, mut n) = (self.success_rate * self.counted as f64, self.counted as f64);
+        if let Some(l) = &self.larger {
+            good += l.success_rate * l.counted as f64;
+            n += l.counted as f64;
+        }
+        if n > 0.0 {
+            good / n
+        } else {
+            self.success_rate
+        }
+    }
+
+    /// The first failing seed: of the default worlds, else of the larger ones.
+    pub fn first_failing(&self) -> Option<u64> {
+        self.first_failure
+            .or_else(|| self.larger.as_ref().and_then(|l| l.first_failure))
+    }
 }
 
 /// How the result of a maximizing search was chosen among its best complete programs.
@@ -606,10 +645,24 @@ impl Vocabulary {
 /// `session` and run it on `seeds` in parallel, each from `fresh()` reset on the seed; the rewards
 /// come in seed order. A program that does not compile scores −∞ everywhere.
 pub fn validate<D: Domain + Send>(
+    session: crate::session::Session,
+    source: &str,
+    seeds: std::ops::Range<u64>,
+    fresh: &(dyn Fn() -> D + Sync),
+) -> Vec<f64> {
+    validate_with(session, source, seeds, fresh, &|d: &mut D, seed| {
+        d.reset_seed(seed)
+    })
+}
+
+/// [`validate`] with each episode started by `reset(episode, seed)` instead of its
+/// `reset_seed` (the synthesizer's seeds of larger worlds, `Config::larger`).
+pub fn validate_with<D: Domain + Send>(
     mut session: crate::session::Session,
     source: &str,
     seeds: std::ops::Range<u64>,
     fresh: &(dyn Fn() -> D + Sync),
+    reset: &(dyn Fn(&mut D, u64) + Sync),
 ) -> Vec<f64> {
     use rayon::prelude::*;
     let id = session.add_source("<synthesized>", source);
@@ -619,7 +672,7 @@ pub fn validate<D: Domain + Send>(
     seeds
         .into_par_iter()
         .map_init(fresh, |d, seed| {
-            d.reset_seed(seed);
+            reset(d, seed);
             crate::eval::run(&program, d, crate::eval::Limits::default()).reward
         })
         .collect()
@@ -866,18 +919,26 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         };
         prog::strip_holes(&mut program);
         let source = render(&names, &program, info, &cfg.imports, true);
-        let validation = validation(
+        let mut validation = validation(
             validate(&source, cfg.holdout_range()),
-            cfg,
+            cfg.holdout_range(),
             &search_seeds,
             success_goal,
         );
+        if cfg.larger > 0 {
+            validation.larger = Some(Box::new(self::validation(
+                validate(&source, cfg.larger_range()),
+                cfg.larger_range(),
+                &search_seeds,
+                success_goal,
+            )));
+        }
         // Keep the program that generalizes best (the earliest on ties): a later round may solve
         // its seeds with a program that does worse on the held-out ones.
         let better = result
             .validation
             .as_ref()
-            .is_none_or(|v| validation.success_rate > v.success_rate);
+            .is_none_or(|v| validation.overall_success() > v.overall_success());
         if better {
             // Widened once, when the rounds are over: only the kept program is written.
             kept = Some(program);
@@ -891,11 +952,11 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         record.validation = Some(validation.clone());
         let enough = cfg
             .enough
-            .is_some_and(|rate| validation.success_rate >= rate);
+            .is_some_and(|rate| validation.overall_success() >= rate);
         if enough && better {
             result.enough = cfg.enough;
         }
-        match validation.first_failure {
+        match validation.first_failing() {
             Some(seed)
                 if !enough && round + 1 < cfg.rounds && !stop.now() && !cfg.params.maximize =>
             {
@@ -917,6 +978,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
             .chain(&result.check_seeds)
             .copied()
             .chain(cfg.holdout_range())
+            .chain(cfg.larger_range())
             .collect();
         replay_parallel(&mut program, vocab, &seeds, make);
         let source = render(&names, &program, info, &cfg.imports, true);
@@ -985,9 +1047,13 @@ fn select(
 }
 
 /// Held-out figures of a program that reached the goal on `search_seeds`: its rewards on
-/// `cfg.holdout_range()`, leaving out the seeds that joined the search in earlier rounds.
-fn validation(rewards: Vec<f64>, cfg: &Config, search_seeds: &[u64], goal: f64) -> Validation {
-    let seeds = cfg.holdout_range();
+/// `seeds`, leaving out the seeds that joined the search in earlier rounds.
+fn validation(
+    rewards: Vec<f64>,
+    seeds: std::ops::Range<u64>,
+    search_seeds: &[u64],
+    goal: f64,
+) -> Validation {
     let mut total = 0.0;
     let mut counted = 0usize;
     let mut failures = 0usize;
@@ -1010,6 +1076,7 @@ fn validation(rewards: Vec<f64>, cfg: &Config, search_seeds: &[u64], goal: f64) 
         mean_reward: total / n,
         success_rate: 1.0 - failures as f64 / n,
         first_failure,
+        larger: None,
     }
 }
 

@@ -936,3 +936,56 @@ fn shedding_the_queues_runs_keeps_the_search() {
         whole.counters.env_steps
     );
 }
+
+#[test]
+fn larger_held_out_worlds_join_the_search_seeds() {
+    // maze, search seed 9, with the task's defaults: the first round's program solves every
+    // held-out 8×8 maze but not every larger one; the first larger maze it fails joins the
+    // search seeds, and the next round's program solves the larger held-out mazes too.
+    use regusc::karel::synth as ks;
+    let cfg = Config {
+        seed: 9,
+        holdout: 200,
+        ..ks::config(Task::Maze)
+    };
+    assert_eq!(cfg.larger, ks::LARGER);
+    let r = synth::synthesize(
+        &ks::vocabulary(),
+        &KAREL,
+        &ks::environment(Task::Maze),
+        &ks::validator(Task::Maze),
+        &cfg,
+        &mut |_| {},
+    );
+    let joined: Vec<u64> = r
+        .search_seeds
+        .iter()
+        .copied()
+        .filter(|s| *s >= ks::LARGER_START)
+        .collect();
+    assert_eq!(joined.len(), 1, "{:?}", r.search_seeds);
+    assert!(r.round_log.first().is_some_and(|round| round
+        .validation
+        .as_ref()
+        .and_then(|v| v.larger.as_ref())
+        .is_some_and(|l| l.success_rate < 1.0)));
+    let v = r.validation.as_ref().expect("validated");
+    let larger = v.larger.as_ref().expect("larger worlds validated");
+    assert_eq!((v.success_rate, larger.success_rate), (1.0, 1.0));
+    assert_eq!(larger.counted, 99, "the joined seed is left out");
+    // The seeds of larger worlds are twice and three times the default side.
+    assert_eq!(ks::side_for(Task::Maze, ks::LARGER_START), Some(16));
+    assert_eq!(ks::side_for(Task::Maze, ks::LARGER_START + 1), Some(24));
+    assert_eq!(ks::side_for(Task::Maze, ks::LARGER_START - 1), None);
+    assert_eq!(ks::side_for(Task::DoorKey, ks::LARGER_START), None);
+    // The kept program solves mazes of three times the side through the interpreter.
+    let p = compile(&plain(r.source.as_deref().expect("a program")));
+    for seed in 0..20 {
+        let mut k = Karel::with_side(Task::Maze, 24).expect("maze scales");
+        k.reset_seed(seed);
+        assert_eq!(
+            regusc::eval::run(&p, &mut k, regusc::eval::Limits::default()).reward,
+            1.0
+        );
+    }
+}

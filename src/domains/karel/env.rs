@@ -82,6 +82,10 @@ impl Env for karel::Karel {
             karel::render::frame_seconds(self.frames().len()),
         )
     }
+    fn synth_reset(&mut self, seed: u64) {
+        self.set_side(karel::synth::side_for(self.task(), seed));
+        crate::domain::Domain::reset_seed(self, seed);
+    }
     fn synth_config(task: karel::Task) -> crate::synth::Config {
         karel::synth::config(task)
     }

@@ -252,6 +252,12 @@ impl Karel {
         Ok(k)
     }
 
+    /// Draw the seeded worlds at `side` from the next reset on (`None`: the default; a side the
+    /// task cannot draw is clamped, [`Task::generate_at`]).
+    pub(crate) fn set_side(&mut self, side: Option<usize>) {
+        self.side = side;
+    }
+
     /// The side of the seeded worlds, if set (`--size`).
     pub fn side(&self) -> Option<usize> {
         self.side

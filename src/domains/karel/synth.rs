@@ -19,6 +19,20 @@ pub fn vocabulary() -> Vocabulary {
     Vocabulary::new(&decls, &KAREL)
 }
 
+/// The first of the synthesizer's seeds that draw larger worlds ([`side_for`]).
+pub const LARGER_START: u64 = 300_000;
+/// How many held-out seeds of larger worlds a solution of a task whose generator scales must
+/// solve too (`synth::Config::larger`).
+pub const LARGER: u64 = 100;
+
+/// The side of the world the synthesizer draws for `seed` of `task`: from [`LARGER_START`] on,
+/// twice the default side for even seeds and three times for odd ones, for the tasks whose
+/// generator scales; otherwise the default (`None`).
+pub fn side_for(task: Task, seed: u64) -> Option<usize> {
+    let d = task.default_side()?;
+    (seed >= LARGER_START).then_some(if seed.is_multiple_of(2) { 2 * d } else { 3 * d })
+}
+
 /// The artifact's settings for `task` (spec/synthesis.md): λ 0.2 and 600/3500 pops for seeder and
 /// doorKey (doorKey: 150,000 with two loops), one search seed for the deterministic harvester, doorKey's sub-goal 0.5. seeder also
 /// gets two named deviations: loop bodies may end where the loop would exit without having moved
@@ -41,6 +55,12 @@ pub fn config(task: Task) -> Config {
     }
     params.close_exiting_loops = task == Task::Seeder;
     let cfg = Config {
+        larger: if task.default_side().is_some() {
+            LARGER
+        } else {
+            0
+        },
+        larger_start: LARGER_START,
         cp: if task == Task::Seeder { 1.0 } else { 0.2 },
         seeds: if task == Task::Harvester { 1 } else { 5 },
         checks: if task == Task::Harvester { 0 } else { 50 },
@@ -89,10 +109,11 @@ pub fn door_key(mut cfg: Config) -> Config {
     cfg
 }
 
-/// The initial state of `task` for a seed.
+/// The initial state of `task` for a search seed (a larger world from [`LARGER_START`] on).
 pub fn environment(task: Task) -> impl Fn(u64) -> Karel + Sync {
     move |seed| {
         let mut k = Karel::new(task);
+        k.set_side(side_for(task, seed));
         k.reset_seed(seed);
         k
     }
@@ -102,8 +123,15 @@ pub fn environment(task: Task) -> impl Fn(u64) -> Karel + Sync {
 /// program that does not compile scores −∞ everywhere.
 pub fn validator(task: Task) -> impl Fn(&str, std::ops::Range<u64>) -> Vec<f64> + Sync {
     move |source, seeds| {
-        crate::synth::validate(Session::with_env("karel"), source, seeds, &|| {
-            Karel::new(task)
-        })
+        crate::synth::validate_with(
+            Session::with_env("karel"),
+            source,
+            seeds,
+            &|| Karel::new(task),
+            &|k: &mut Karel, seed| {
+                k.set_side(side_for(task, seed));
+                k.reset_seed(seed);
+            },
+        )
     }
 }
