@@ -120,12 +120,16 @@ class Program:
     ) -> EvalResult:
         """Run on every seed (default ``range(1000)``) in parallel, the GIL released."""
 
-class _Holdout(TypedDict):
+class _Validation(TypedDict):
     seeds: range
     counted: int
     mean_reward: float
     success_rate: float
     first_failure: int | None
+
+class _Holdout(_Validation):
+    # The held-out worlds larger than the default (Karel's scalable tasks), else None.
+    larger: _Validation | None
 
 class _CurvePoint(TypedDict):
     round: int

@@ -23,6 +23,7 @@ const OPTIONS: &[&str] = &[
     "lambda_",
     "max_loops",
     "holdout",
+    "larger",
     "rounds",
     "cp",
     "uct",
@@ -121,15 +122,23 @@ impl SynthResult {
         let Some(v) = &self.r.validation else {
             return Ok(None);
         };
-        let d = PyDict::new(py);
-        d.set_item(
-            "seeds",
-            PyRange::new(py, v.seeds.start as isize, v.seeds.end as isize)?,
-        )?;
-        d.set_item("counted", v.counted)?;
-        d.set_item("mean_reward", v.mean_reward)?;
-        d.set_item("success_rate", v.success_rate)?;
-        d.set_item("first_failure", v.first_failure)?;
+        let figures = |v: &search::Validation| -> PyResult<Bound<'py, PyDict>> {
+            let d = PyDict::new(py);
+            d.set_item(
+                "seeds",
+                PyRange::new(py, v.seeds.start as isize, v.seeds.end as isize)?,
+            )?;
+            d.set_item("counted", v.counted)?;
+            d.set_item("mean_reward", v.mean_reward)?;
+            d.set_item("success_rate", v.success_rate)?;
+            d.set_item("first_failure", v.first_failure)?;
+            Ok(d)
+        };
+        let d = figures(v)?;
+        match &v.larger {
+            Some(l) => d.set_item("larger", figures(l)?)?,
+            None => d.set_item("larger", py.None())?,
+        }
         Ok(Some(d))
     }
     /// The held-out success rate, or `None` when no program was validated.
@@ -280,6 +289,7 @@ fn apply(
             "lambda_" => p.lambda = get(&key, &v, "a float")?,
             "max_loops" => cfg.max_loops = get(&key, &v, n)?,
             "holdout" => cfg.holdout = get(&key, &v, n)?,
+            "larger" => cfg.larger = get(&key, &v, n)?,
             "rounds" => cfg.rounds = get(&key, &v, n)?,
             "cp" => {
                 let cp: f64 = get(&key, &v, "a float")?;

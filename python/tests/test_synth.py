@@ -23,6 +23,7 @@ def test_synth_clean_house():
     h = r.holdout
     assert h["seeds"] == range(100000, 101000) and h["success_rate"] == 1.0
     assert h["first_failure"] is None
+    assert h["larger"] is None  # cleanHouse's map has one size
     assert r.search_seeds[:5] == [0, 1000, 2000, 3000, 4000]
     assert r.source.startswith(
         "// Synthesized by `regusc synth --env karel --task cleanHouse --seed 0`."
@@ -47,8 +48,10 @@ def test_synth_is_a_function_of_its_seed():
 
 
 def test_synth_options_reach_the_search():
-    r = regusc.synth(env="karel", task="topOff", holdout=100, seeds=2, checks=0)
+    r = regusc.synth(env="karel", task="topOff", holdout=100, seeds=2, checks=0, larger=10)
     assert r.found and r.holdout["seeds"] == range(100000, 100100)
+    larger = r.holdout["larger"]
+    assert larger["seeds"] == range(300000, 300010) and larger["success_rate"] == 1.0
     assert r.search_seeds[:2] == [0, 1000] and r.check_seeds == []
     # One rollout per round and no rounds of validation but the first.
     one = regusc.synth(env="karel", task="topOff", rollouts=1, rounds=1, holdout=10)
