@@ -72,6 +72,10 @@ pub struct EvalArgs {
     /// (Karel's stairClimber, fourCorners, topOff, maze, harvester and seeder).
     #[arg(long, value_name = "N", conflicts_with = "worlds")]
     pub size: Option<usize>,
+    /// Check every `@pre` on entry and `@post` on exit: a run stops at its first violated one
+    /// (`annotation`), and the summary counts the episodes on which one was.
+    #[arg(long)]
+    pub check_annotations: bool,
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -458,7 +462,7 @@ enum Start {
 }
 
 pub fn eval(ctx: &Ctx, a: EvalArgs) -> u8 {
-    let (s, program) = match compile(ctx, &a.compile, &a.file, false, a.format) {
+    let (s, program) = match compile(ctx, &a.compile, &a.file, a.check_annotations, a.format) {
         Ok(x) => x,
         Err(code) => return code,
     };
@@ -596,6 +600,15 @@ where
             return code;
         }
     }
+    let violated = outcomes.iter().filter(|o| o.violation.is_some()).count();
+    let first_violation = starts
+        .iter()
+        .zip(&outcomes)
+        .find_map(|(st, o)| o.violation.map(|v| (st, v)));
+    let start_name = |st: &Start| match st {
+        Start::Seed(seed) => format!("seed {seed}"),
+        Start::World(i) => s.map.name(worlds[*i].1).to_string(),
+    };
     match a.format {
         Format::Json => {
             let results: Vec<serde_json::Value> = starts
@@ -607,20 +620,25 @@ where
                         Start::Seed(seed) => v["seed"] = json!(seed),
                         Start::World(i) => v["world"] = json!(s.map.name(worlds[*i].1)),
                     }
+                    if a.check_annotations {
+                        v["violation"] =
+                            json!(o.violation.map(|x| if x.is_pre { "pre" } else { "post" }));
+                    }
                     v
                 })
                 .collect();
-            outln!(
-                "{}",
-                json!({
-                    "task": D::task_name(task),
-                    "episodes": outcomes.len(),
-                    "mean_reward": stats.mean,
-                    "std_reward": stats.std,
-                    "success_rate": stats.success,
-                    "results": results,
-                })
-            );
+            let mut v = json!({
+                "task": D::task_name(task),
+                "episodes": outcomes.len(),
+                "mean_reward": stats.mean,
+                "std_reward": stats.std,
+                "success_rate": stats.success,
+                "results": results,
+            });
+            if a.check_annotations {
+                v["annotation_violations"] = json!(violated);
+            }
+            outln!("{v}");
         }
         Format::Human => {
             outln!(
@@ -640,6 +658,23 @@ where
             }
             let parts: Vec<String> = counts.iter().map(|(t, n)| format!("{t} {n}")).collect();
             outln!("terminated by: {}", parts.join(", "));
+            if a.check_annotations {
+                match first_violation {
+                    None => outln!("annotations: held on every episode"),
+                    Some((st, v)) => {
+                        let (line, col) = s
+                            .map
+                            .get(v.annotation.file)
+                            .line_col(v.annotation.start as usize);
+                        outln!(
+                            "annotations: violated on {violated} of {} episodes (first: {}, the {} at {line}:{col})",
+                            outcomes.len(),
+                            start_name(st),
+                            if v.is_pre { "@pre" } else { "@post" }
+                        );
+                    }
+                }
+            }
         }
     }
     0

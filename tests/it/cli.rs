@@ -1212,3 +1212,55 @@ fn karel_worlds_of_other_sizes() {
     assert_eq!(code(&o), 2);
     assert!(stderr(&o).contains("E0513"), "{}", stderr(&o));
 }
+
+#[test]
+fn eval_counts_the_episodes_that_violate_an_annotation() {
+    // seeder's hero starts anywhere, facing any way: on some seeds it faces the border.
+    let d = crate::support::scratch("cli", "annotations");
+    let prog = crate::support::write(
+        &d,
+        "seeder.regus",
+        "import karel;\n@pre(frontIsClear())\n@post(true)\nmove();\nput(marker);\n",
+    );
+    let args = [
+        "eval",
+        prog.as_str(),
+        "--env",
+        "karel",
+        "--seeds",
+        "0..200",
+        "--format",
+        "json",
+    ];
+    let plain = json(&regusc(&args));
+    assert!(plain.get("annotation_violations").is_none());
+    let o = regusc(&[&args[..], &["--check-annotations"]].concat());
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let v = json(&o);
+    let n = v["annotation_violations"].as_u64().expect("a count");
+    let results = v["results"].as_array().expect("results");
+    let pre = results.iter().filter(|r| r["violation"] == "pre").count() as u64;
+    let stopped = results
+        .iter()
+        .filter(|r| r["terminated_by"] == "annotation")
+        .count() as u64;
+    assert!((1..200).contains(&n), "{n}");
+    assert_eq!((pre, stopped), (n, n));
+    // The same count, and where the first one is, in the summary.
+    let o = regusc(&[
+        "eval",
+        prog.as_str(),
+        "--env",
+        "karel",
+        "--seeds",
+        "0..200",
+        "--check-annotations",
+    ]);
+    let text = stdout(&o);
+    assert!(
+        text.contains(&format!(
+            "annotations: violated on {n} of 200 episodes (first: seed "
+        )) && text.contains("the @pre at 2:1)"),
+        "{text}"
+    );
+}
