@@ -44,27 +44,41 @@ def synth(task, seed, outdir):
     except json.JSONDecodeError:
         d = {}
     hold = d.get("holdout") or {}
+    general = bool(d.get("found")) and hold.get("success_rate") == 1.0 and \
+        (hold.get("larger") or {}).get("success_rate", 1.0) == 1.0
     return {
         "task": task,
         "seed": seed,
-        "found": bool(d.get("found")),
+        "found": general,
         "seconds": d.get("wall_seconds", wall),
         "rounds": d.get("rounds"),
         "holdout": hold.get("success_rate"),
         "rss_mb": int(rss.group(1)) / 1024 if rss else None,
         "program": prog if d.get("found") else None,
+        "larger_holdout": (hold.get("larger") or {}).get("success_rate"),
     }
 
 
-def larger(task, prog, factor):
-    n = SCALES[task] * factor
-    cmd = [BIN, "eval", prog, "--env", "karel", "--task", task, "--size", str(n), "--seeds", "0..100",
-           "--format", "json"]
+def evaluate(task, prog, seeds, size=None, annotations=False):
+    cmd = [BIN, "eval", prog, "--env", "karel", "--task", task, "--seeds", seeds, "--format", "json"]
+    if size:
+        cmd += ["--size", str(size)]
+    if annotations:
+        cmd += ["--check-annotations"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     try:
-        return json.loads(p.stdout).get("success_rate")
+        return json.loads(p.stdout)
     except json.JSONDecodeError:
-        return None
+        return {}
+
+
+def larger(task, prog, factor):
+    return evaluate(task, prog, "0..100", SCALES[task] * factor).get("success_rate")
+
+
+def violations(task, prog):
+    """Episodes of 1000 fresh seeds (0..1000) on which an annotation of the program is violated."""
+    return evaluate(task, prog, "0..1000", annotations=True).get("annotation_violations")
 
 
 def pct(x):
@@ -89,24 +103,32 @@ def main():
             if r["program"] and task in SCALES:
                 r["x2"] = larger(task, r["program"], 2)
                 r["x3"] = larger(task, r["program"], 3)
+            if r["program"]:
+                r["violations"] = violations(task, r["program"])
             rows.append(r)
             print(task, seed, r["found"], f'{r["seconds"]:.2f}s', pct(r["holdout"]), pct(r.get("x2")),
-                  pct(r.get("x3")), f'{r["rss_mb"]:.0f}MB' if r["rss_mb"] else "", file=sys.stderr, flush=True)
+                  pct(r.get("x3")), r.get("violations"), f'{r["rss_mb"]:.0f}MB' if r["rss_mb"] else "",
+                  file=sys.stderr, flush=True)
     with open(a.out, "w") as f:
         f.write("# `regusc synth` over search seeds: Karel\n\n")
         f.write(f"Written by `python3 bench/synth-seeds.py --seeds {a.seeds}` (release build, started {started}, "
                 "2 cores). Budgets: 10 s per search, 30 s for doorKey; every search runs the defaults. `found`: "
-                "reward 1 on the search seeds and success on every held-out seed (100000..101000). "
+                "reward 1 on the search seeds and success on every held-out seed (100000..101000, and the 100 larger "
+                "worlds of seeds 300000..300100 where the task scales). "
                 "Larger worlds: 100 worlds (seeds 0..100) of 2x and 3x the default side, budget scaled to the area. "
+                "Annotation violations: `eval --check-annotations` on seeds 0..1000 (the default size; none of them "
+                "is a search, check or held-out seed). "
                 "Peak memory: `/usr/bin/time -v`, maximum resident set.\n\n")
-        f.write("| task | seed | found | seconds | rounds | held-out success | 2x size | 3x size | peak MB |\n")
-        f.write("|---|---:|---|---:|---:|---:|---:|---:|---:|\n")
+        f.write("| task | seed | found | seconds | rounds | held-out success | 2x size | 3x size | "
+                "annotation violations (1000 fresh seeds) | peak MB |\n")
+        f.write("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n")
         for r in rows:
+            viol = r.get("violations")
             f.write(f'| {r["task"]} | {r["seed"]} | {"yes" if r["found"] else "no"} | {r["seconds"]:.2f} | '
                     f'{r["rounds"] if r["rounds"] is not None else "–"} | {pct(r["holdout"])} | {pct(r.get("x2"))} | '
-                    f'{pct(r.get("x3"))} | {r["rss_mb"]:.0f} |\n')
+                    f'{pct(r.get("x3"))} | {"–" if viol is None else viol} | {r["rss_mb"]:.0f} |\n')
         f.write("\n## Totals\n\n| task | found | mean seconds | max seconds | 2x all solved | 3x all solved | "
-                "max peak MB |\n|---|---:|---:|---:|---:|---:|---:|\n")
+                "annotation violations | max peak MB |\n|---|---:|---:|---:|---:|---:|---:|---:|\n")
         for task in tasks:
             rs = [r for r in rows if r["task"] == task]
             found = sum(r["found"] for r in rs)
@@ -115,7 +137,7 @@ def main():
             x3 = sum(1 for r in rs if r.get("x3") == 1.0) if task in SCALES else None
             f.write(f"| {task} | {found}/{len(rs)} | {sum(secs) / len(secs):.2f} | {max(secs):.2f} | "
                     f'{"–" if x2 is None else f"{x2}/{len(rs)}"} | {"–" if x3 is None else f"{x3}/{len(rs)}"} | '
-                    f'{max(r["rss_mb"] or 0 for r in rs):.0f} |\n')
+                    f'{sum(r.get("violations") or 0 for r in rs)} | {max(r["rss_mb"] or 0 for r in rs):.0f} |\n')
     print("wrote", a.out, file=sys.stderr)
 
 

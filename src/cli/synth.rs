@@ -69,6 +69,10 @@ pub struct SynthArgs {
     /// and seeder, 0 otherwise; 0: none). The first that fails joins the search seeds.
     #[arg(long, value_name = "N")]
     pub larger: Option<u64>,
+    /// Deepening: a sketch the tree search has passed through 2, 4, 8, ... times, up to N, is
+    /// completed again with that many times the pops (0: off, each sketch completed once).
+    #[arg(long, value_name = "N")]
+    pub deepen: Option<u32>,
     /// Rounds of: validate, add a failing held-out seed to the search seeds, search again.
     #[arg(long, default_value_t = 20)]
     pub rounds: usize,
@@ -520,6 +524,7 @@ where
         search_log,
         widen: a.widen.unwrap_or(true),
         max_env_steps: a.max_env_steps.or(defaults.max_env_steps),
+        deepen: a.deepen.unwrap_or(defaults.deepen),
         loop_true: defaults.loop_true,
         select: a.select.unwrap_or(defaults.select),
         select_start: defaults.select_start,

@@ -124,6 +124,12 @@ pub struct Config {
     /// Stop the tree search once this many skills were applied in all (the artifact's highway
     /// search stops after 2·10⁵ environment steps); checked between rollouts.
     pub max_env_steps: Option<u64>,
+    /// Deepening (0 or 1: off): a sketch whose node the tree search has passed through 2, 4, 8,
+    /// ... times, up to this many, is completed again with that many times the pops. A round of
+    /// the artifact's search completes each sketch once with the same pops, and a search seed
+    /// whose sketch needs more than that (maze `--seed 1`: 50 000 pops on `while (not
+    /// present(marker)) { ?? }`) never finds it, however long it runs.
+    pub deepen: u32,
     /// Sketches may also loop on `true` (`while (true) { ?? }`, the artifact's `WHILE(all_true)`),
     /// which runs until the fuel is spent: highway's way.
     pub loop_true: bool,
@@ -226,6 +232,7 @@ impl Default for Config {
             search_log: None,
             widen: false,
             max_env_steps: None,
+            deepen: 0,
             loop_true: false,
             select: 0,
             select_start: 200_000,
@@ -1319,6 +1326,46 @@ fn search<D: Domain + Clone + Send + Sync>(
             if !mcts::has_s(&sketch) {
                 // A terminal sketch: rolling it out again would teach nothing.
                 tree.mark_exhausted(n);
+            }
+            // Deepening: the deepest ancestor whose visits just reached a power of two (2, 4,
+            // ..., `cfg.deepen`) is completed again with that many times the pops. The tree
+            // search returns most often to the sketches whose subtree pays best, and those get
+            // the longer completions; the total is at most about twice the budget the
+            // sketches' visits earned.
+            let mut up = tree.nodes[n].parent.filter(|&a| a != 0);
+            while let Some(a) = up.filter(|&a| a != 0) {
+                let v = tree.nodes[a].visits;
+                if v >= 2 && v.is_power_of_two() && v <= cfg.deepen {
+                    if stop.now() || rollouts >= cfg.rollouts {
+                        break;
+                    }
+                    rollouts += 1;
+                    let key = mcts::rollout_key(&tree.nodes[a].sketch);
+                    let program = rollout_program(&key);
+                    let factor = v as usize;
+                    let deeper = complete::Params {
+                        pops: params.pops.saturating_mul(factor),
+                        pops_multi_loop: params.pops_multi_loop.saturating_mul(factor),
+                        ..params
+                    };
+                    let c = complete::complete(program.clone(), env, deeper, rng, counters, stop);
+                    note(log, &program, c.best, c.solution.is_some(), counters);
+                    elite.merge(c.elite);
+                    if c.best > best || best_program.is_none() {
+                        best = best.max(c.best);
+                        best_program = c.best_program.or(best_program);
+                    }
+                    if let Some(s) = c.solution {
+                        report(progress, rollouts, 1.0, counters, started);
+                        return (Some((s, Some(key))), 1.0, best_program, elite, rollouts);
+                    }
+                    let r = cache.entry(key).or_insert(c.best);
+                    *r = r.max(c.best);
+                    tree.raise(a, c.best);
+                    report(progress, rollouts, best, counters, started);
+                    break;
+                }
+                up = tree.nodes[a].parent;
             }
         }
         checkpoint_here!();

@@ -989,3 +989,62 @@ fn larger_held_out_worlds_join_the_search_seeds() {
         );
     }
 }
+
+#[test]
+fn deepening_completes_the_sketches_the_search_returns_to_again_with_more_pops() {
+    use regusc::karel::synth as ks;
+    let base = Config {
+        seed: 1,
+        rounds: 1,
+        rollouts: 16,
+        holdout: 50,
+        larger: 0,
+        ..ks::config(Task::Maze)
+    };
+    let run = |deepen| {
+        synth::synthesize(
+            &ks::vocabulary(),
+            &KAREL,
+            &ks::environment(Task::Maze),
+            &ks::validator(Task::Maze),
+            &Config {
+                deepen,
+                ..base.clone()
+            },
+            &mut |_| {},
+        )
+    };
+    // Per completion: its sketch and the programs it evaluated.
+    let completions = |r: &Synthesis| -> Vec<(String, u64)> {
+        let mut before = 0;
+        r.rollout_log
+            .iter()
+            .map(|x| {
+                let n = x.counters.programs - before;
+                before = x.counters.programs;
+                (x.sketch.clone(), n)
+            })
+            .collect()
+    };
+    let repeated = |c: &[(String, u64)]| -> Vec<(u64, u64)> {
+        c.iter()
+            .enumerate()
+            .filter_map(|(i, (s, n))| {
+                let first = c[..i].iter().find(|(t, _)| t == s)?;
+                Some((first.1, *n))
+            })
+            .collect()
+    };
+    let off = completions(&run(0));
+    assert!(repeated(&off).is_empty(), "each sketch is completed once");
+    let on = completions(&run(64));
+    let again = repeated(&on);
+    assert!(!again.is_empty(), "no sketch was completed again");
+    assert!(
+        again.iter().any(|(first, later)| later > first),
+        "a deeper completion evaluates more programs: {again:?}"
+    );
+    // Both are the same search until the first sketch is completed again.
+    let same = off.iter().zip(&on).take_while(|(a, b)| a == b).count();
+    assert!(same >= 2, "{same}");
+}
