@@ -98,6 +98,12 @@ pub struct SearchState {
     pub cache: Vec<(Vec<Sk>, F)>,
     /// enum-s+prog's queue of sketches.
     pub by_size: Vec<Vec<Sk>>,
+    /// Deepening: each deepened sketch's last pops factor, and the fresh completions since the
+    /// best reward last rose.
+    #[serde(default)]
+    pub deepened: Vec<(Vec<Sk>, u32)>,
+    #[serde(default)]
+    pub stale: usize,
     pub rollouts: usize,
     pub guard: usize,
     pub best: F,

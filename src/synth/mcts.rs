@@ -417,17 +417,6 @@ impl Tree {
         }
     }
 
-    /// A rollout of `n` again (deepened) reached `reward`: raise the best value of `n` and its
-    /// ancestors, without counting a visit.
-    pub fn raise(&mut self, n: usize, reward: f64) {
-        let mut cur = Some(n);
-        while let Some(i) = cur {
-            let node = &mut self.nodes[i];
-            node.best = node.best.max(reward);
-            cur = node.parent;
-        }
-    }
-
     /// A terminal sketch has been rolled out: nothing more to learn there.
     pub fn mark_exhausted(&mut self, n: usize) {
         self.nodes[n].exhausted = true;

@@ -124,11 +124,12 @@ pub struct Config {
     /// Stop the tree search once this many skills were applied in all (the artifact's highway
     /// search stops after 2·10⁵ environment steps); checked between rollouts.
     pub max_env_steps: Option<u64>,
-    /// Deepening (0 or 1: off): a sketch whose node the tree search has passed through 2, 4, 8,
-    /// ... times, up to this many, is completed again with that many times the pops. A round of
-    /// the artifact's search completes each sketch once with the same pops, and a search seed
-    /// whose sketch needs more than that (maze `--seed 1`: 50 000 pops on `while (not
-    /// present(marker)) { ?? }`) never finds it, however long it runs.
+    /// Deepening (0 or 1: off): once 16 fresh completions in a row brought no better reward,
+    /// the completed sketch of the best reward is completed again with twice the pops it had
+    /// last, up to this many times the pops. A round of the artifact's search completes each
+    /// sketch once with the same pops, and a search seed whose sketch needs more than that (maze
+    /// `--seed 1`: 50 000 pops on `while (not present(marker)) { ?? }`) never finds it, however
+    /// long it runs.
     pub deepen: u32,
     /// Sketches may also loop on `true` (`while (true) { ?? }`, the artifact's `WHILE(all_true)`),
     /// which runs until the fuel is spent: highway's way.
@@ -1201,6 +1202,10 @@ fn search<D: Domain + Clone + Send + Sync>(
     let mut best_program = None;
     let mut elite = Elite::new(params.elite);
     let mut guard = 0;
+    // Deepening: the pops factor each sketch was last completed with, and the fresh
+    // completions since the best reward last rose.
+    let mut deepened: HashMap<Vec<Sk>, u32> = HashMap::new();
+    let mut stale = 0usize;
     // Offer where the search stands now as a checkpoint: between two rollouts, never after one
     // the budget cut short.
     macro_rules! checkpoint_here {
@@ -1218,6 +1223,8 @@ fn search<D: Domain + Clone + Send + Sync>(
                         .map(|(k, v)| (k.clone(), checkpoint::F(*v)))
                         .collect(),
                     by_size: by_size.iter().cloned().collect(),
+                    deepened: deepened.iter().map(|(k, f)| (k.clone(), *f)).collect(),
+                    stale,
                     rollouts,
                     guard,
                     best: checkpoint::F(best),
@@ -1242,6 +1249,8 @@ fn search<D: Domain + Clone + Send + Sync>(
         );
         cache = s.cache.into_iter().map(|(k, v)| (k, v.0)).collect();
         by_size = s.by_size.into_iter().collect();
+        deepened = s.deepened.into_iter().collect();
+        stale = s.stale;
         rollouts = s.rollouts;
         guard = s.guard;
         best = s.best.0;
@@ -1299,6 +1308,7 @@ fn search<D: Domain + Clone + Send + Sync>(
             Some(r) => *r,
             None => {
                 rollouts += 1;
+                let before = best;
                 let Completion {
                     solution,
                     best: b,
@@ -1316,6 +1326,7 @@ fn search<D: Domain + Clone + Send + Sync>(
                     return (Some((s, Some(key))), 1.0, best_program, elite, rollouts);
                 }
                 cache.insert(key, b);
+                stale = if best > before { 0 } else { stale + 1 };
                 report(progress, rollouts, best, counters, started);
                 b
             }
@@ -1327,51 +1338,56 @@ fn search<D: Domain + Clone + Send + Sync>(
                 // A terminal sketch: rolling it out again would teach nothing.
                 tree.mark_exhausted(n);
             }
-            // Deepening: the deepest ancestor whose visits just reached a power of two (2, 4,
-            // ..., `cfg.deepen`) is completed again with that many times the pops. The tree
-            // search returns most often to the sketches whose subtree pays best, and those get
-            // the longer completions; the total is at most about twice the budget the
-            // sketches' visits earned.
-            let mut up = tree.nodes[n].parent.filter(|&a| a != 0);
-            while let Some(a) = up.filter(|&a| a != 0) {
-                let v = tree.nodes[a].visits;
-                if v >= 2 && v.is_power_of_two() && v <= cfg.deepen {
-                    if stop.now() || rollouts >= cfg.rollouts {
-                        break;
-                    }
-                    rollouts += 1;
-                    let key = mcts::rollout_key(&tree.nodes[a].sketch);
-                    let program = rollout_program(&key);
-                    let factor = v as usize;
-                    let deeper = complete::Params {
-                        pops: params.pops.saturating_mul(factor),
-                        pops_multi_loop: params.pops_multi_loop.saturating_mul(factor),
-                        ..params
-                    };
-                    let c = complete::complete(program.clone(), env, deeper, rng, counters, stop);
-                    note(log, &program, c.best, c.solution.is_some(), counters);
-                    elite.merge(c.elite);
-                    if c.best > best || best_program.is_none() {
-                        best = best.max(c.best);
-                        best_program = c.best_program.or(best_program);
-                    }
-                    if let Some(s) = c.solution {
-                        report(progress, rollouts, 1.0, counters, started);
-                        return (Some((s, Some(key))), 1.0, best_program, elite, rollouts);
-                    }
-                    let r = cache.entry(key).or_insert(c.best);
-                    *r = r.max(c.best);
-                    tree.raise(a, c.best);
-                    report(progress, rollouts, best, counters, started);
-                    break;
+        }
+        // Deepening: after `STALE` fresh completions without a better reward, the completed
+        // sketch of the best reward (the smaller on ties, then the first in the tree) is
+        // completed again with twice the pops it had last, up to `cfg.deepen` times the pops.
+        if cfg.deepen > 1 && stale >= STALE {
+            stale = 0;
+            let size = |k: &[Sk]| format!("{k:?}").len();
+            let pick = tree
+                .nodes
+                .iter()
+                .map(|node| mcts::rollout_key(&node.sketch))
+                .filter(|k| deepened.get(k).copied().unwrap_or(1) * 2 <= cfg.deepen)
+                .filter_map(|k| cache.get(&k).map(|r| (*r, k)))
+                .fold(None::<(f64, Vec<Sk>)>, |acc, (r, k)| match &acc {
+                    Some((br, bk)) if *br > r || (*br == r && size(bk) <= size(&k)) => acc,
+                    _ => Some((r, k)),
+                });
+            if let Some((_, key)) = pick.filter(|_| !stop.now() && rollouts < cfg.rollouts) {
+                let factor = deepened.get(&key).copied().unwrap_or(1) * 2;
+                deepened.insert(key.clone(), factor);
+                rollouts += 1;
+                let program = rollout_program(&key);
+                let deeper = complete::Params {
+                    pops: params.pops.saturating_mul(factor as usize),
+                    pops_multi_loop: params.pops_multi_loop.saturating_mul(factor as usize),
+                    ..params
+                };
+                let c = complete::complete(program.clone(), env, deeper, rng, counters, stop);
+                note(log, &program, c.best, c.solution.is_some(), counters);
+                elite.merge(c.elite);
+                if c.best > best || best_program.is_none() {
+                    best = best.max(c.best);
+                    best_program = c.best_program.or(best_program);
                 }
-                up = tree.nodes[a].parent;
+                if let Some(s) = c.solution {
+                    report(progress, rollouts, 1.0, counters, started);
+                    return (Some((s, Some(key))), 1.0, best_program, elite, rollouts);
+                }
+                let r = cache.entry(key).or_insert(c.best);
+                *r = r.max(c.best);
+                report(progress, rollouts, best, counters, started);
             }
         }
         checkpoint_here!();
     }
     (None, best, best_program, elite, rollouts)
 }
+
+/// Deepening (`Config::deepen`) waits for this many fresh completions without a better reward.
+const STALE: usize = 16;
 
 /// Tell the progress display where one round's tree search stands.
 fn report(

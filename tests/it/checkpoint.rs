@@ -6,14 +6,18 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// The search every test here runs: maze, cut to 15 rollouts so that it takes a few seconds
-/// (it finds no program so soon, and exits 1 with the best partial one).
-const SEARCH: [&str; 9] = [
+/// The search every test here runs: maze with λ 0.04 (the artifact's for maze; the default 0.2
+/// solves it in 9 rollouts), cut to 40 rollouts so that it takes a few seconds (it finds no
+/// program so soon, and exits 1 with the best partial one). It deepens a sketch after its 17th
+/// rollout (`synth::Config::deepen`), so a checkpoint after that holds the deepening's state.
+const SEARCH: [&str; 11] = [
     "synth",
     "--task",
     "maze",
+    "--lambda",
+    "0.04",
     "--rollouts",
-    "15",
+    "40",
     "--holdout",
     "50",
     "--format",
@@ -98,7 +102,7 @@ fn resume(file: &Path) -> ((Option<i32>, serde_json::Value), usize) {
 fn a_killed_search_resumes_to_the_program_of_an_uninterrupted_one() {
     let dir = scratch("checkpoint", "killed");
     let whole = whole();
-    assert_eq!(whole.1["rollouts"], 15, "{whole:?}");
+    assert_eq!(whole.1["rollouts"], 40, "{whole:?}");
     assert!(
         whole.1["programs_evaluated"].as_u64() > Some(0),
         "{whole:?}"
@@ -106,17 +110,17 @@ fn a_killed_search_resumes_to_the_program_of_an_uninterrupted_one() {
 
     // SIGKILL: nothing is written at the end; the last checkpoint written stands.
     let file = dir.join("killed.json");
-    let mut child = start_until(&file, 5);
+    let mut child = start_until(&file, 20);
     child.kill().expect("kill");
     let _ = child.wait();
     let cp: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&file).expect("checkpoint")).expect("json");
     let at = cp["search"]["rollouts"].as_u64().expect("rollouts");
-    assert!((5..15).contains(&at), "killed after {at} rollouts");
+    assert!((20..40).contains(&at), "killed after {at} rollouts");
     let (resumed, ran) = resume(&file);
     assert_eq!(resumed, whole);
     // It went on from the checkpoint: the rollouts before it were not run again.
-    assert!(ran <= 15 - at as usize, "{ran} rollouts after {at}");
+    assert!(ran <= 40 - at as usize, "{ran} rollouts after {at}");
     // No temporary file is left beside it.
     let names: Vec<String> = std::fs::read_dir(&dir)
         .expect("dir")
@@ -198,7 +202,7 @@ fn a_killed_curriculum_resumes_inside_its_task() {
         r#"{ "env": "karel", "eval_seeds": "1..50", "tasks": [ { "task": "maze",
              "predicates": ["frontIsClear()", "leftIsClear()", "rightIsClear()", "present(marker)"],
              "actions": ["move()", "turnLeft()", "turnRight()", "put(marker)", "pickUp(marker)"],
-             "rollouts": 15 } ] }"#,
+             "rollouts": 15, "lambda": 0.04 } ] }"#,
     );
     let run = |out: &Path| {
         let o = regusc(&[

@@ -939,12 +939,12 @@ fn shedding_the_queues_runs_keeps_the_search() {
 
 #[test]
 fn larger_held_out_worlds_join_the_search_seeds() {
-    // maze, search seed 9, with the task's defaults: the first round's program solves every
+    // maze, search seed 8, with the task's defaults: the first round's program solves every
     // held-out 8×8 maze but not every larger one; the first larger maze it fails joins the
     // search seeds, and the next round's program solves the larger held-out mazes too.
     use regusc::karel::synth as ks;
     let cfg = Config {
-        seed: 9,
+        seed: 8,
         holdout: 200,
         ..ks::config(Task::Maze)
     };
@@ -992,15 +992,18 @@ fn larger_held_out_worlds_join_the_search_seeds() {
 
 #[test]
 fn deepening_completes_the_sketches_the_search_returns_to_again_with_more_pops() {
+    // maze with the artifact's λ 0.04 on search seed 0: 17 completions without a better
+    // reward, and then the best sketch is completed again with twice the pops.
     use regusc::karel::synth as ks;
-    let base = Config {
-        seed: 1,
+    let mut base = Config {
+        seed: 0,
         rounds: 1,
-        rollouts: 16,
+        rollouts: 20,
         holdout: 50,
         larger: 0,
         ..ks::config(Task::Maze)
     };
+    base.params.lambda = 0.04;
     let run = |deepen| {
         synth::synthesize(
             &ks::vocabulary(),
@@ -1046,5 +1049,5 @@ fn deepening_completes_the_sketches_the_search_returns_to_again_with_more_pops()
     );
     // Both are the same search until the first sketch is completed again.
     let same = off.iter().zip(&on).take_while(|(a, b)| a == b).count();
-    assert!(same >= 2, "{same}");
+    assert_eq!(same, 17);
 }

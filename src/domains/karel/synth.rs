@@ -25,6 +25,10 @@ pub const LARGER_START: u64 = 300_000;
 /// solve too (`synth::Config::larger`).
 pub const LARGER: u64 = 100;
 
+/// Karel's deepening (`synth::Config::deepen`): a sketch is completed again with up to 64 times
+/// the pops as the tree search keeps returning to it.
+pub const DEEPEN: u32 = 64;
+
 /// The side of the world the synthesizer draws for `seed` of `task`: from [`LARGER_START`] on,
 /// twice the default side for even seeds and three times for odd ones, for the tasks whose
 /// generator scales; otherwise the default (`None`).
@@ -47,9 +51,14 @@ pub fn side_for(task: Task, seed: u64) -> Option<usize> {
 ///
 /// doorKey's deviations (see [`door_key`]) make it the paper's two loops in sequence.
 pub fn config(task: Task) -> Config {
-    let mut params = Params::default();
+    // λ 0.2 on every task (the artifact's for seeder and doorKey; its 0.04 for the others let
+    // the completer of maze grow memorized paths: with deepening, search seeds 0..9 all solve
+    // with 0.2, 7 with 0.04).
+    let mut params = Params {
+        lambda: 0.2,
+        ..Params::default()
+    };
     if matches!(task, Task::Seeder | Task::DoorKey) {
-        params.lambda = 0.2;
         params.pops = 600;
         params.pops_multi_loop = 3500;
     }
@@ -61,6 +70,7 @@ pub fn config(task: Task) -> Config {
             0
         },
         larger_start: LARGER_START,
+        deepen: DEEPEN,
         cp: if task == Task::Seeder { 1.0 } else { 0.2 },
         seeds: if task == Task::Harvester { 1 } else { 5 },
         checks: if task == Task::Harvester { 0 } else { 50 },
