@@ -109,6 +109,12 @@ def main():
             print(task, seed, r["found"], f'{r["seconds"]:.2f}s', pct(r["holdout"]), pct(r.get("x2")),
                   pct(r.get("x3")), r.get("violations"), f'{r["rss_mb"]:.0f}MB' if r["rss_mb"] else "",
                   file=sys.stderr, flush=True)
+    kept_marker = "<!-- kept: written by hand, not by this script -->"
+    kept = ""
+    if os.path.exists(a.out):
+        old = open(a.out).read()
+        if kept_marker in old:
+            kept = old[old.index(kept_marker):]
     with open(a.out, "w") as f:
         f.write("# `regusc synth` over search seeds: Karel\n\n")
         f.write(f"Written by `python3 bench/synth-seeds.py --seeds {a.seeds}` (release build, started {started}, "
@@ -138,6 +144,8 @@ def main():
             f.write(f"| {task} | {found}/{len(rs)} | {sum(secs) / len(secs):.2f} | {max(secs):.2f} | "
                     f'{"–" if x2 is None else f"{x2}/{len(rs)}"} | {"–" if x3 is None else f"{x3}/{len(rs)}"} | '
                     f'{sum(r.get("violations") or 0 for r in rs)} | {max(r["rss_mb"] or 0 for r in rs):.0f} |\n')
+        if kept:
+            f.write("\n" + kept)
     print("wrote", a.out, file=sys.stderr)
 
 

@@ -181,6 +181,16 @@ fn main() {
     if let Some(dir) = std::path::Path::new(&a.out).parent() {
         let _ = std::fs::create_dir_all(dir);
     }
+    // What follows the marker in the file is written by hand (the per-task settings and what
+    // each does), and kept.
+    const KEPT: &str = "<!-- kept: written by hand, not by this benchmark -->";
+    let kept = std::fs::read_to_string(&a.out)
+        .ok()
+        .and_then(|old| old.find(KEPT).map(|i| old[i..].to_string()));
+    let text = match kept {
+        Some(k) => format!("{text}\n{k}"),
+        None => text,
+    };
     match std::fs::write(&a.out, text) {
         Ok(()) => println!("\nwrote {}", a.out),
         Err(e) => eprintln!("cannot write {}: {e}", a.out),
