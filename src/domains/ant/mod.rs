@@ -22,6 +22,7 @@
 
 mod env;
 pub mod maze;
+pub mod quadruped;
 pub mod render;
 pub mod sim;
 pub mod synth;

@@ -1,0 +1,525 @@
+//! The legged body on rapier3d: MuJoCo's Ant (Gymnasium's `ant.xml`) walking the maze on four
+//! direction gaits.
+//!
+//! - **The robot** is the Ant's tree of rigid bodies: a torso (a ball of radius 0.25 with the four
+//!   legs' first capsules, `aux_i` in the XML, as extra colliders) whose centre starts 0.75 above
+//!   the floor; per leg a thigh (capsule of radius 0.08 from the hip at `0.2·(±1, ±1)` to
+//!   `0.4·(±1, ±1)`) on a hip joint about z (range ±30°), and a shin (capsule of radius 0.08 of
+//!   length `0.4·√2`) on an ankle joint about the horizontal axis perpendicular to the leg (range
+//!   30°–70° towards the floor; the XML's per-leg signs are one convention here: the axis is
+//!   `z × leg`, a positive angle lowers the foot). Density 5 (0.91 kg in all), friction 1. The
+//!   joints are rapier impulse joints (`rapier.md` §4: as stable as multibody joints for this
+//!   robot and 3.6× cheaper) with `ForceBased` position motors, torque bounded by MuJoCo's gear
+//!   (150 N·m at `ctrl = ±1`).
+//! - **The world** is a floor and the maze's walls as fixed boxes 1 m tall. The robot's colliders
+//!   are in a group that meets only the floor and the walls (not each other, as MuJoCo's
+//!   `conaffinity 0`).
+//! - **The timestep** is MuJoCo's 0.01 s; one `move()` is `FRAME_SKIP` = 5 physics steps (0.05 s,
+//!   the artifact's frame skip), so a control step lasts as long as the planar robot's.
+//! - **The gaits** replace the artifact's four learned direction primitives (whose weights it does
+//!   not ship): a trot from a central pattern generator, diagonal legs in phase, the two pairs in
+//!   anti-phase. A leg's hip swings by `HIP_AMP · c_i · cos ψ` and its ankle by
+//!   `ANKLE_MID + ANKLE_AMP · sin ψ` (the foot is down while `sin ψ > 0`, when the hip sweeps the
+//!   foot backwards). `c_i` is the leg's swing tangent (`z × leg`) projected on the walking
+//!   direction *in the torso's frame*, so the gait walks in world directions whatever the torso's
+//!   yaw, plus a common term that turns the torso back to yaw 0. The walking direction itself is the
+//!   heading's world unit vector bent back towards the line of travel (the torso's lateral
+//!   coordinate when the heading was last changed) by `LATERAL_GAIN` per metre of offset, so the
+//!   drift stays bounded. The gait's phase runs on between moves; a turn only changes the direction.
+//! - **A flip** (the torso's up axis has z below [`FLIP_UP_Z`], or the state is not finite) ends
+//!   the run as a failure.
+//!
+//! A state is `Clone` (a clone starts a fresh `PhysicsPipeline`, a workspace) and a run is a pure
+//! function of its start, its seed and its commands (`enhanced-determinism`). A step allocates
+//! nothing.
+
+use super::maze::{Heading, Rect};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rapier3d::prelude::*;
+use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
+
+/// MuJoCo's timestep in `ant.xml`.
+pub const DT: f64 = 0.01;
+/// Physics steps per control step (the artifact's `frame_skip`).
+pub const FRAME_SKIP: usize = 5;
+/// A flipped robot: the torso's up axis' z below this (about 72° of tilt).
+pub const FLIP_UP_Z: f64 = 0.3;
+
+/// The torso ball's radius and the legs' capsules' radius.
+const TORSO_R: f32 = 0.25;
+const LEG_R: f32 = 0.08;
+/// The torso's centre above the floor at the start.
+const TORSO_Z: f32 = 0.75;
+/// MuJoCo's `density="5.0"`.
+const DENSITY: f32 = 5.0;
+const FRICTION: f32 = 1.0;
+/// MuJoCo's gear: the most a joint's motor applies (N·m).
+const GEAR: f32 = 150.0;
+/// The wall boxes' height.
+const WALL_HEIGHT: f32 = 1.0;
+
+const HIP_RANGE: f64 = 30.0 * PI / 180.0;
+const ANKLE_RANGE: (f64, f64) = (30.0 * PI / 180.0, 70.0 * PI / 180.0);
+
+/// A gait's parameters (the tuning is in `bench/ant.md`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gait {
+    /// Cycles per second.
+    pub freq: f64,
+    /// The hip's swing amplitude [rad].
+    pub hip_amp: f64,
+    /// The ankle's mid angle and amplitude [rad].
+    pub ankle_mid: f64,
+    pub ankle_amp: f64,
+    /// Position motors' stiffness [N·m/rad] and damping [N·m·s/rad].
+    pub kp: f64,
+    pub kd: f64,
+    /// Steering: direction bend per metre of lateral offset, and its most.
+    pub lateral_gain: f64,
+    pub lateral_max: f64,
+    /// Yaw correction: swing share per radian of yaw.
+    pub yaw_gain: f64,
+    /// Solver iterations per physics step.
+    pub iterations: usize,
+    /// The most a motor applies [N·m] (MuJoCo's gear is 150).
+    pub max_torque: f64,
+    /// Multibody (reduced-coordinate) joints instead of impulse joints.
+    pub multibody: bool,
+}
+
+impl Gait {
+    pub const DEFAULT: Gait = Gait {
+        freq: 1.5,
+        hip_amp: 25.0 * PI / 180.0,
+        ankle_mid: 50.0 * PI / 180.0,
+        ankle_amp: 15.0 * PI / 180.0,
+        kp: 300.0,
+        kd: 3.0,
+        lateral_gain: 0.5,
+        lateral_max: 0.7,
+        yaw_gain: 0.5,
+        iterations: 4,
+        max_torque: GEAR as f64,
+        multibody: false,
+    };
+}
+
+/// The four legs' directions in the torso's frame (front left, front right, back left, back
+/// right as the XML lists them); legs 0 and 2, and 1 and 3, are diagonal pairs.
+const LEGS: [(f64, f64); 4] = [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)];
+
+/// The physics state. `PhysicsPipeline` is a workspace, so a clone starts a fresh one.
+struct Physics {
+    params: IntegrationParameters,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    joints: ImpulseJointSet,
+    multibody: MultibodyJointSet,
+    soft: SoftBodySet,
+    ccd: CCDSolver,
+}
+
+impl Clone for Physics {
+    fn clone(&self) -> Physics {
+        Physics {
+            params: self.params,
+            pipeline: PhysicsPipeline::new(),
+            islands: self.islands.clone(),
+            broad_phase: self.broad_phase.clone(),
+            narrow_phase: self.narrow_phase.clone(),
+            bodies: self.bodies.clone(),
+            colliders: self.colliders.clone(),
+            joints: self.joints.clone(),
+            multibody: self.multibody.clone(),
+            soft: self.soft.clone(),
+            ccd: self.ccd.clone(),
+        }
+    }
+}
+
+impl Physics {
+    fn step(&mut self) {
+        self.pipeline.step(
+            Vector::new(0.0, 0.0, -9.81),
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.joints,
+            &mut self.multibody,
+            &mut self.soft,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+    }
+}
+
+/// A joint of either kind.
+#[derive(Clone, Copy, Debug)]
+enum Joint {
+    Impulse(ImpulseJointHandle),
+    Multibody(MultibodyJointHandle),
+}
+
+/// The robot's colliders' group, and the world's.
+const ROBOT: Group = Group::GROUP_1;
+const WORLD: Group = Group::GROUP_2;
+
+/// The quadruped in its maze.
+#[derive(Clone)]
+pub struct Quadruped {
+    phys: Physics,
+    gait: Gait,
+    torso: RigidBodyHandle,
+    /// Per leg: the thigh and the shin, and their joints (hip, ankle).
+    links: [[RigidBodyHandle; 2]; 4],
+    joints: [[Joint; 2]; 4],
+    /// The CPG's phase [rad].
+    phase: f64,
+    /// The heading of the last move and the line of travel's lateral coordinate.
+    heading: Option<Heading>,
+    line: f64,
+    /// Physics steps taken.
+    steps: u64,
+    flipped: bool,
+}
+
+impl std::fmt::Debug for Quadruped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (x, y) = self.position();
+        f.debug_struct("Quadruped")
+            .field("x", &x)
+            .field("y", &y)
+            .field("steps", &self.steps)
+            .finish()
+    }
+}
+
+fn vec(x: f64, y: f64, z: f64) -> Vector {
+    Vector::new(x as f32, y as f32, z as f32)
+}
+
+impl Quadruped {
+    /// The robot standing with its torso over `(x, y)` among `walls`; the gait's starting phase
+    /// and the torso's yaw (up to 0.1 rad times `noise`) are drawn from `seed`.
+    pub fn new(x: f64, y: f64, walls: &[Rect], seed: u64, noise: f64, gait: Gait) -> Quadruped {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7175_6164_7275_7065);
+        let phase = TAU * rng.random::<f64>() * noise.min(1.0);
+        let yaw = noise * 0.1 * (2.0 * rng.random::<f64>() - 1.0);
+
+        let params = IntegrationParameters {
+            dt: DT as f32,
+            num_solver_iterations: gait.iterations,
+            ..IntegrationParameters::default()
+        };
+        let mut phys = Physics {
+            params,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::default(),
+            narrow_phase: NarrowPhase::new(),
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            joints: ImpulseJointSet::new(),
+            multibody: MultibodyJointSet::new(),
+            soft: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+        };
+        let world_groups = InteractionGroups::new(WORLD, ROBOT, InteractionTestMode::And);
+        let robot_groups = InteractionGroups::new(ROBOT, WORLD, InteractionTestMode::And);
+
+        // The floor under the maze (and well beyond it).
+        let (mut x0, mut y0, mut x1, mut y1) = (x - 5.0, y - 5.0, x + 5.0, y + 5.0);
+        for w in walls {
+            x0 = x0.min(w.x0);
+            y0 = y0.min(w.y0);
+            x1 = x1.max(w.x1);
+            y1 = y1.max(w.y1);
+        }
+        let floor = phys
+            .bodies
+            .insert(RigidBodyBuilder::fixed().translation(vec(
+                (x0 + x1) / 2.0,
+                (y0 + y1) / 2.0,
+                -0.5,
+            )));
+        phys.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(
+                ((x1 - x0) / 2.0 + 100.0) as f32,
+                ((y1 - y0) / 2.0 + 100.0) as f32,
+                0.5,
+            )
+            .friction(FRICTION)
+            .collision_groups(world_groups),
+            floor,
+            &mut phys.bodies,
+        );
+        for w in walls {
+            let (cx, cy) = w.centre();
+            let (hx, hy) = w.half();
+            let b = phys
+                .bodies
+                .insert(RigidBodyBuilder::fixed().translation(vec(
+                    cx,
+                    cy,
+                    f64::from(WALL_HEIGHT) / 2.0,
+                )));
+            phys.colliders.insert_with_parent(
+                ColliderBuilder::cuboid(
+                    hx.max(1e-3) as f32,
+                    hy.max(1e-3) as f32,
+                    WALL_HEIGHT / 2.0,
+                )
+                .friction(0.0)
+                .collision_groups(world_groups),
+                b,
+                &mut phys.bodies,
+            );
+        }
+
+        // The torso, turned by `yaw` about z: every point of the robot is placed in that frame.
+        let rot = Rotation::from_rotation_z(yaw as f32);
+        let origin = vec(x, y, f64::from(TORSO_Z));
+        let at = |p: Vector| origin + rot * p;
+        let torso = phys.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(origin)
+                .rotation(Vector::new(0.0, 0.0, yaw as f32))
+                .can_sleep(false),
+        );
+        let part = |shape: ColliderBuilder| {
+            shape
+                .density(DENSITY)
+                .friction(FRICTION)
+                .collision_groups(robot_groups)
+        };
+        phys.colliders.insert_with_parent(
+            part(ColliderBuilder::ball(TORSO_R)),
+            torso,
+            &mut phys.bodies,
+        );
+        let mut links = [[torso; 2]; 4];
+        let mut joints = [[Joint::Impulse(ImpulseJointHandle::invalid()); 2]; 4];
+        let insert =
+            |phys: &mut Physics, a: RigidBodyHandle, b: RigidBodyHandle, j: GenericJoint| {
+                if gait.multibody {
+                    match phys.multibody.insert(a, b, j, true) {
+                        Some(h) => Joint::Multibody(h),
+                        None => Joint::Impulse(phys.joints.insert(a, b, j, true)),
+                    }
+                } else {
+                    Joint::Impulse(phys.joints.insert(a, b, j, true))
+                }
+            };
+        for (i, &(lx, ly)) in LEGS.iter().enumerate() {
+            let d = Vector::new(lx as f32, ly as f32, 0.0);
+            // aux_i: the leg's first capsule, fixed to the torso.
+            phys.colliders.insert_with_parent(
+                part(ColliderBuilder::capsule_from_endpoints(
+                    Vector::ZERO,
+                    d * 0.2,
+                    LEG_R,
+                )),
+                torso,
+                &mut phys.bodies,
+            );
+            // The thigh: its frame at the hip, turned as the torso.
+            let thigh = phys.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(at(d * 0.2))
+                    .rotation(Vector::new(0.0, 0.0, yaw as f32))
+                    .can_sleep(false),
+            );
+            phys.colliders.insert_with_parent(
+                part(ColliderBuilder::capsule_from_endpoints(
+                    Vector::ZERO,
+                    d * 0.2,
+                    LEG_R,
+                )),
+                thigh,
+                &mut phys.bodies,
+            );
+            let hip = RevoluteJointBuilder::new(Vector::Z)
+                .local_anchor1(d * 0.2)
+                .local_anchor2(Vector::ZERO)
+                .limits([-HIP_RANGE as f32, HIP_RANGE as f32])
+                .motor_model(MotorModel::ForceBased)
+                .motor_position(0.0, gait.kp as f32, gait.kd as f32)
+                .motor_max_force(gait.max_torque as f32)
+                .contacts_enabled(false);
+            joints[i][0] = insert(&mut phys, torso, thigh, hip.build().into());
+            // The shin, horizontal at the start (the ankle's angle 0) as in the XML; the motor
+            // lowers it into the range at once.
+            let shin = phys.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(at(d * 0.4))
+                    .rotation(Vector::new(0.0, 0.0, yaw as f32))
+                    .can_sleep(false),
+            );
+            phys.colliders.insert_with_parent(
+                part(ColliderBuilder::capsule_from_endpoints(
+                    Vector::ZERO,
+                    d * 0.4,
+                    LEG_R,
+                )),
+                shin,
+                &mut phys.bodies,
+            );
+            let axis = Vector::Z.cross(d).normalize();
+            let ankle = RevoluteJointBuilder::new(axis)
+                .local_anchor1(d * 0.2)
+                .local_anchor2(Vector::ZERO)
+                .limits([ANKLE_RANGE.0 as f32, ANKLE_RANGE.1 as f32])
+                .motor_model(MotorModel::ForceBased)
+                .motor_position(gait.ankle_mid as f32, gait.kp as f32, gait.kd as f32)
+                .motor_max_force(gait.max_torque as f32)
+                .contacts_enabled(false);
+            joints[i][1] = insert(&mut phys, thigh, shin, ankle.build().into());
+            links[i] = [thigh, shin];
+        }
+        let mut q = Quadruped {
+            phys,
+            gait,
+            torso,
+            links,
+            joints,
+            phase,
+            heading: None,
+            line: 0.0,
+            steps: 0,
+            flipped: false,
+        };
+        // Let it stand: half a second holding the mid pose.
+        for _ in 0..50 {
+            q.phys.step();
+        }
+        q
+    }
+
+    /// The torso's centre on the floor plane.
+    pub fn position(&self) -> (f64, f64) {
+        let t = self.phys.bodies[self.torso].translation();
+        (f64::from(t.x), f64::from(t.y))
+    }
+
+    /// The torso's height.
+    pub fn height(&self) -> f64 {
+        f64::from(self.phys.bodies[self.torso].translation().z)
+    }
+
+    /// The z component of the torso's up axis (1 upright, −1 on its back).
+    pub fn up_z(&self) -> f64 {
+        let r = self.phys.bodies[self.torso].rotation();
+        f64::from((*r * Vector::Z).z)
+    }
+
+    /// The torso's yaw [rad].
+    pub fn yaw(&self) -> f64 {
+        let r = self.phys.bodies[self.torso].rotation();
+        let fwd = *r * Vector::X;
+        f64::from(fwd.y).atan2(f64::from(fwd.x))
+    }
+
+    pub fn flipped(&self) -> bool {
+        self.flipped
+    }
+
+    pub fn physics_steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The world positions of the robot's capsules' end points: per leg the hip, the knee (the
+    /// ankle joint) and the foot (for pictures).
+    pub fn legs(&self) -> [[(f64, f64, f64); 3]; 4] {
+        let mut out = [[(0.0, 0.0, 0.0); 3]; 4];
+        for (i, &(lx, ly)) in LEGS.iter().enumerate() {
+            let d = Vector::new(lx as f32, ly as f32, 0.0);
+            let thigh = self.phys.bodies[self.links[i][0]].position();
+            let shin = self.phys.bodies[self.links[i][1]].position();
+            let p = |v: Vector| (f64::from(v.x), f64::from(v.y), f64::from(v.z));
+            out[i] = [
+                p(thigh.transform_point(Vector::ZERO)),
+                p(shin.transform_point(Vector::ZERO)),
+                p(shin.transform_point(d * 0.4)),
+            ];
+        }
+        out
+    }
+
+    /// One control step walking towards `h`: `FRAME_SKIP` physics steps of the gait.
+    pub fn step(&mut self, h: Heading) {
+        if self.flipped {
+            return;
+        }
+        let (hx, hy) = h.unit();
+        let (x, y) = self.position();
+        // The lateral coordinate: along the heading's left normal.
+        let lateral = -hy * x + hx * y;
+        if self.heading != Some(h) {
+            self.heading = Some(h);
+            self.line = lateral;
+        }
+        let g = self.gait;
+        let bend = (-(lateral - self.line) * g.lateral_gain).clamp(-g.lateral_max, g.lateral_max);
+        // The walking direction in the world, then in the torso's frame.
+        let (ux, uy) = (hx - hy * bend, hy + hx * bend);
+        let n = (ux * ux + uy * uy).sqrt();
+        let yaw = self.yaw();
+        let (c, s) = (yaw.cos(), yaw.sin());
+        let (bx, by) = ((c * ux + s * uy) / n, (-s * ux + c * uy) / n);
+        // A positive common swing share turns the torso counter-clockwise.
+        let turn = (-g.yaw_gain * yaw).clamp(-0.5, 0.5);
+        let mut share = [0.0; 4];
+        for (k, &(lx, ly)) in LEGS.iter().enumerate() {
+            // The leg's swing tangent z × leg (unit) projected on the direction: ±1/√2 along an
+            // axis, scaled so that a leg at 45° to the direction swings by the full amplitude.
+            let (tx, ty) = (-ly * FRAC_1_SQRT_2, lx * FRAC_1_SQRT_2);
+            share[k] = ((tx * bx + ty * by) / FRAC_1_SQRT_2 + turn).clamp(-1.0, 1.0);
+        }
+        for _ in 0..FRAME_SKIP {
+            for (k, sh) in share.iter().enumerate() {
+                let psi = self.phase + if k % 2 == 0 { 0.0 } else { PI };
+                let hip = g.hip_amp * sh * psi.cos();
+                let ankle = g.ankle_mid + g.ankle_amp * psi.sin();
+                let targets = [hip, ankle];
+                for (j, t) in targets.into_iter().enumerate() {
+                    let data = match self.joints[k][j] {
+                        Joint::Impulse(h) => {
+                            self.phys.joints.get_mut(h, false).map(|j| &mut j.data)
+                        }
+                        Joint::Multibody(h) => self
+                            .phys
+                            .multibody
+                            .get_mut(h)
+                            .and_then(|(mb, link)| mb.link_mut(link))
+                            .map(|l| &mut l.joint.data),
+                    };
+                    if let Some(data) = data {
+                        data.set_motor_position(
+                            JointAxis::AngX,
+                            t as f32,
+                            g.kp as f32,
+                            g.kd as f32,
+                        );
+                    }
+                }
+            }
+            self.phys.step();
+            self.steps += 1;
+            self.phase = (self.phase + TAU * g.freq * DT) % TAU;
+        }
+        let (x, y) = self.position();
+        let up = self.up_z();
+        if !(x.is_finite() && y.is_finite() && up.is_finite()) || up < FLIP_UP_Z {
+            self.flipped = true;
+        }
+    }
+}
