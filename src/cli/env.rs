@@ -39,6 +39,15 @@ where
         stem: Option<Self::Task>,
     ) -> Result<Self::Task, Diagnostic>;
 
+    /// The bodies the domain's robot may have (`--body`; the first is the default). Empty: the
+    /// domain has one.
+    fn bodies() -> &'static [&'static str] {
+        &[]
+    }
+    /// Walk with body `name` (one of [`Env::bodies`]) in this and every later episode, whatever
+    /// a world names; the current episode starts again with it.
+    fn set_body(&mut self, _name: &str) {}
+
     fn set_recording(&mut self, on: bool);
     /// The recorded frames as text.
     fn ascii_frames(&self, colour: bool) -> Vec<String>;

@@ -44,6 +44,10 @@ pub struct RunArgs {
     /// Check every `@pre` on entry and `@post` on exit; stop at the first violated one.
     #[arg(long)]
     pub check_annotations: bool,
+    /// The robot's body, for domains that have several (ant: `planar`, the default, or
+    /// `quadruped`); overrides a world file's `body` line.
+    #[arg(long, value_name = "BODY")]
+    pub body: Option<String>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -75,6 +79,10 @@ pub struct EvalArgs {
     /// sample of the rest; at most 200, and 4 MB of pictures).
     #[arg(long, value_name = "N", default_value_t = 16)]
     pub report_episodes: usize,
+    /// The robot's body, for domains that have several (ant: `planar`, the default, or
+    /// `quadruped`); overrides the worlds' `body` lines.
+    #[arg(long, value_name = "BODY")]
+    pub body: Option<String>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -139,6 +147,44 @@ where
             Err(2)
         }
     }
+}
+
+/// `--body`: one of the domain's bodies, else a usage error.
+pub(super) fn body_flag<D: Env>(ctx: &Ctx, flag: Option<&str>) -> Result<Option<&'static str>, u8>
+where
+    D::State: Clone + Send + Sync,
+{
+    let Some(name) = flag else { return Ok(None) };
+    let bodies = D::bodies();
+    if let Some(b) = bodies.iter().find(|b| **b == name) {
+        return Ok(Some(b));
+    }
+    let domain = D::domain_info().name;
+    let hint = if bodies.is_empty() {
+        format!("the `{domain}` domain has one body: drop `--body`")
+    } else {
+        match diag::did_you_mean(name, bodies.iter().copied()) {
+            Some(s) => format!("did you mean `{s}`?"),
+            None => format!("the `{domain}` bodies are: {}", bodies.join(", ")),
+        }
+    };
+    print_plain(
+        ctx,
+        &Diagnostic::error("E0513", format!("unknown body `{name}`")).with_hint(hint),
+    );
+    Err(2)
+}
+
+/// A new episode of `task` with `body`, if given.
+pub(super) fn new_env<D: Env>(task: D::Task, body: Option<&str>) -> D
+where
+    D::State: Clone + Send + Sync,
+{
+    let mut d = D::new(task);
+    if let Some(b) = body {
+        d.set_body(b);
+    }
+    d
 }
 
 /// `--env` of the commands that run no program file (`synth`, `world`, `curriculum`): an unknown
@@ -252,6 +298,10 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
+    let body = match body_flag::<D>(ctx, a.body.as_deref()) {
+        Ok(b) => b,
+        Err(code) => return code,
+    };
     let world = match &a.world {
         Some(p) => match load_world::<D>(ctx, &mut s, p, a.format) {
             Ok(w) => Some(w),
@@ -272,7 +322,7 @@ where
             None => return no_task::<D>(ctx),
         },
     };
-    let mut env = D::new(task);
+    let mut env = new_env::<D>(task, body);
     env.set_recording(a.render || a.svg.is_some());
     match &world {
         Some((w, _, _)) => env.reset_state(w),
@@ -461,6 +511,10 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
+    let body = match body_flag::<D>(ctx, a.body.as_deref()) {
+        Ok(b) => b,
+        Err(code) => return code,
+    };
     // Every episode runs the same task: the flag's, else the first world's, else the file stem's.
     let mut task = flag;
     let mut worlds: Vec<(D::State, FileId)> = Vec::new();
@@ -523,7 +577,7 @@ where
         starts
             .par_iter()
             .map_init(
-                || D::new(task),
+                || new_env::<D>(task, body),
                 |k, st| {
                     match st {
                         Start::Seed(seed) => k.reset_seed(*seed),
@@ -538,7 +592,7 @@ where
     let stats = Stats::of(&outcomes, |o| judge.success(o.reward, o.terminated_by));
     if let Some(path) = &a.report {
         let start = |i: usize, record: bool| {
-            let mut k = D::new(task);
+            let mut k = new_env::<D>(task, body);
             k.set_recording(record);
             match &starts[i] {
                 Start::Seed(seed) => k.reset_seed(*seed),

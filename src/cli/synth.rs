@@ -1,7 +1,7 @@
 //! `regusc synth`: synthesize a program for a task from its rewards.
 
 use super::env::Env;
-use super::run::{required_task, unknown_env};
+use super::run::{body_flag, new_env, required_task, unknown_env};
 use super::{print_plain, Ctx, Format};
 use crate::diag::Diagnostic;
 use crate::session::Session;
@@ -19,6 +19,11 @@ pub struct SynthArgs {
     /// The environment.
     #[arg(long, default_value = "karel")]
     pub env: String,
+    /// The robot's body, for domains that have several (ant: `planar`, the default, or
+    /// `quadruped`): the search and the validation run with it.
+    #[arg(long, value_name = "BODY")]
+    #[serde(default)]
+    pub body: Option<String>,
     /// The task to solve.
     #[arg(long, required_unless_present = "resume", default_value = "")]
     pub task: String,
@@ -351,6 +356,10 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
+    let body = match body_flag::<D>(ctx, a.body.as_deref()) {
+        Ok(b) => b,
+        Err(code) => return code,
+    };
     let info = D::domain_info();
     if a.timeout.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
         print_plain(
@@ -538,10 +547,16 @@ where
             .max_memory
             .map(|b| Arc::new(synth::complete::MemoryBound::new(b))),
     };
-    let make = |seed: u64| D::synth_start(task, seed);
+    let make = |seed: u64| {
+        let mut d = D::synth_start(task, seed);
+        if let Some(b) = body {
+            d.set_body(b);
+        }
+        d
+    };
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
         synth::validate(Session::with_env(info.name), source, seeds, &|| {
-            D::new(task)
+            new_env::<D>(task, body)
         })
     };
     let show = std::io::stderr().is_terminal() && a.format == Format::Human;
@@ -744,6 +759,9 @@ impl<T: Copy + Send + Sync> SynthReport<'_, T> {
             } else {
                 D::new(task)
             };
+            if let Some(b) = &self.a.body {
+                k.set_body(b);
+            }
             k.set_recording(record);
             k.reset_seed(s);
             k

@@ -47,6 +47,14 @@ impl Env for ant::Ant {
     fn synth_config(task: ant::Task) -> crate::synth::Config {
         ant::synth::config(task)
     }
+    fn bodies() -> &'static [&'static str] {
+        &ant::BodyKind::NAMES
+    }
+    fn set_body(&mut self, name: &str) {
+        if let Some(b) = ant::BodyKind::from_name(name) {
+            ant::Ant::set_body(self, b);
+        }
+    }
     fn set_recording(&mut self, on: bool) {
         ant::Ant::set_recording(self, on);
     }

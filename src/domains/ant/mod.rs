@@ -36,8 +36,47 @@ pub use world::{resolve_task, World, WorldError, WorldErrorKind, WorldSpans};
 
 use crate::domain::{Domain, DomainInfo, Id, Termination};
 use maze::{Maze, Percept, Sensing, GOAL_REACH, GOAL_SIGHT};
+use quadruped::{Gait, Quadruped};
 use sim::{Robot, Scene};
 use std::sync::Arc;
+
+/// Which robot walks the maze: the planar disk ([`sim`], the default) or the legged ant
+/// ([`quadruped`]). The predicates read the same map at the torso's position either way.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum BodyKind {
+    #[default]
+    Planar,
+    Quadruped,
+}
+
+impl BodyKind {
+    pub const ALL: [BodyKind; 2] = [BodyKind::Planar, BodyKind::Quadruped];
+    pub const NAMES: [&'static str; 2] = ["planar", "quadruped"];
+
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+
+    pub fn from_name(s: &str) -> Option<BodyKind> {
+        BodyKind::ALL.into_iter().find(|b| b.name() == s)
+    }
+}
+
+/// The robot of an episode.
+#[derive(Clone, Debug)]
+enum Body {
+    Planar(Robot),
+    Quadruped(Box<Quadruped>),
+}
+
+impl Body {
+    fn position(&self) -> (f64, f64) {
+        match self {
+            Body::Planar(r) => (r.x, r.y),
+            Body::Quadruped(q) => q.position(),
+        }
+    }
+}
 
 /// The ant domain's declarations; host ids are positions in these lists.
 pub static ANT: DomainInfo = DomainInfo {
@@ -92,7 +131,9 @@ pub struct Ant {
     task: Task,
     maze: Arc<Maze>,
     scene: Arc<Scene>,
-    robot: Robot,
+    body: Body,
+    /// The body the command line asked for; else the world's, else the planar robot.
+    forced_body: Option<BodyKind>,
     heading: Heading,
     goal: (f64, f64),
     sensing: Sensing,
@@ -107,6 +148,9 @@ pub struct Ant {
     frames: Option<Vec<Frame>>,
     /// The initial state of the episode (for pictures).
     start: (f64, f64),
+    /// The episode's motion seed and noise factor.
+    noise_seed: u64,
+    noise: f64,
 }
 
 impl Ant {
@@ -119,7 +163,8 @@ impl Ant {
             task,
             maze,
             scene,
-            robot: Robot::new(w.start.0, w.start.1, 0, 0.0),
+            body: Body::Planar(Robot::new(w.start.0, w.start.1, 0, 0.0)),
+            forced_body: None,
             heading: w.heading,
             goal: w.goal,
             sensing: Sensing {
@@ -137,6 +182,8 @@ impl Ant {
             percept: Percept::default(),
             frames: None,
             start: w.start,
+            noise_seed: 0,
+            noise: 0.0,
         };
         a.reset_state(&w);
         a
@@ -150,6 +197,61 @@ impl Ant {
         self
     }
 
+    /// The same with `body` whatever the worlds name (the command line's `--body`).
+    pub fn with_body(mut self, body: BodyKind) -> Ant {
+        self.set_body(body);
+        self
+    }
+
+    /// Walk with `body` whatever the worlds name; the current episode starts again with it.
+    pub fn set_body(&mut self, body: BodyKind) {
+        self.forced_body = Some(body);
+        self.rebuild_body(body, self.start, self.noise_seed, self.noise);
+        self.restart();
+    }
+
+    /// Back to the episode's start (the body already rebuilt there).
+    fn restart(&mut self) {
+        self.moves = 0;
+        self.reached = false;
+        self.idle = 0;
+        self.observe();
+        if let Some(f) = self.frames.as_mut() {
+            f.clear();
+            self.record();
+        }
+    }
+
+    /// The body of the current episode.
+    pub fn body_kind(&self) -> BodyKind {
+        match self.body {
+            Body::Planar(_) => BodyKind::Planar,
+            Body::Quadruped(_) => BodyKind::Quadruped,
+        }
+    }
+
+    /// The quadruped, when it walks this episode.
+    pub fn quadruped(&self) -> Option<&Quadruped> {
+        match &self.body {
+            Body::Quadruped(q) => Some(q),
+            Body::Planar(_) => None,
+        }
+    }
+
+    fn rebuild_body(&mut self, kind: BodyKind, at: (f64, f64), seed: u64, noise: f64) {
+        self.body = match kind {
+            BodyKind::Planar => Body::Planar(Robot::new(at.0, at.1, seed, noise)),
+            BodyKind::Quadruped => Body::Quadruped(Box::new(Quadruped::new(
+                at.0,
+                at.1,
+                &self.maze.walls,
+                seed,
+                noise,
+                Gait::DEFAULT,
+            ))),
+        };
+    }
+
     pub fn task(&self) -> Task {
         self.task
     }
@@ -157,7 +259,7 @@ impl Ant {
         &self.maze
     }
     pub fn position(&self) -> (f64, f64) {
-        (self.robot.x, self.robot.y)
+        self.body.position()
     }
     pub fn heading(&self) -> Heading {
         self.heading
@@ -191,9 +293,10 @@ impl Ant {
     }
 
     pub fn frame(&self) -> Frame {
+        let (x, y) = self.position();
         Frame {
-            x: self.robot.x,
-            y: self.robot.y,
+            x,
+            y,
             heading: self.heading,
             moves: self.moves,
             reached: self.reached,
@@ -210,9 +313,8 @@ impl Ant {
     }
 
     fn observe(&mut self) {
-        self.percept = self
-            .maze
-            .percept(self.robot.x, self.robot.y, self.heading, &self.sensing);
+        let (x, y) = self.position();
+        self.percept = self.maze.percept(x, y, self.heading, &self.sensing);
     }
 }
 
@@ -235,7 +337,10 @@ impl Domain for Ant {
         if self.scene.walls() != w.maze.walls.as_slice() {
             self.scene = Arc::new(Scene::new(&w.maze.walls));
         }
-        self.robot = Robot::new(w.start.0, w.start.1, w.seed, w.noise);
+        let kind = self.forced_body.or(w.body).unwrap_or_default();
+        self.noise_seed = w.seed;
+        self.noise = w.noise;
+        self.rebuild_body(kind, w.start, w.seed, w.noise);
         self.start = w.start;
         self.heading = w.heading;
         self.goal = w.goal;
@@ -243,14 +348,7 @@ impl Domain for Ant {
         self.sensing.side = w.side;
         self.sensing.probe = w.probe;
         self.fuel = w.fuel.unwrap_or(tasks::FUEL);
-        self.moves = 0;
-        self.reached = false;
-        self.idle = 0;
-        self.observe();
-        if let Some(f) = self.frames.as_mut() {
-            f.clear();
-            self.record();
-        }
+        self.restart();
     }
 
     #[inline]
@@ -273,7 +371,12 @@ impl Domain for Ant {
             MOVE => {
                 self.moves += 1;
                 self.idle = 0;
-                self.robot.step(self.heading, &self.scene);
+                match &mut self.body {
+                    Body::Planar(r) => {
+                        r.step(self.heading, &self.scene);
+                    }
+                    Body::Quadruped(q) => q.step(self.heading),
+                }
                 if self
                     .maze
                     .goal_present(self.position(), self.goal, &self.sensing)
@@ -302,6 +405,8 @@ impl Domain for Ant {
     fn status(&self) -> Option<Termination> {
         if self.reached {
             Some(Termination::Goal)
+        } else if self.quadruped().is_some_and(|q| q.flipped()) {
+            Some(Termination::Failure)
         } else if self.moves >= self.fuel {
             Some(Termination::Fuel)
         } else if self.idle >= STALL {
@@ -322,7 +427,8 @@ impl Domain for Ant {
     /// The robot's centre to the centimetre: unchanged when a move was blocked.
     fn agent_position(&self) -> u64 {
         let q = |v: f64| ((v * 100.0).round() as i64 as u64) & 0xffff_ffff;
-        (q(self.robot.x) << 32) | q(self.robot.y)
+        let (x, y) = self.position();
+        (q(x) << 32) | q(y)
     }
 }
 

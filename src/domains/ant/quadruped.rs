@@ -90,13 +90,13 @@ pub struct Gait {
 
 impl Gait {
     pub const DEFAULT: Gait = Gait {
-        freq: 1.5,
-        hip_amp: 25.0 * PI / 180.0,
-        ankle_mid: 50.0 * PI / 180.0,
+        freq: 2.5,
+        hip_amp: 30.0 * PI / 180.0,
+        ankle_mid: 55.0 * PI / 180.0,
         ankle_amp: 15.0 * PI / 180.0,
         kp: 300.0,
         kd: 3.0,
-        lateral_gain: 0.5,
+        lateral_gain: 1.0,
         lateral_max: 0.7,
         yaw_gain: 0.5,
         iterations: 4,

@@ -212,6 +212,7 @@ impl Task {
             fuel: None,
             noise: 1.0,
             seed,
+            body: None,
         }
     }
 }

@@ -18,6 +18,7 @@
 //! fuel 800                  // optional: moves per episode (default 800)
 //! noise 1                   // optional: scales the motion noise (default 1; 0 is deterministic)
 //! seed 7                    // optional: the motion noise's seed (default 0)
+//! body quadruped            // optional: `planar` (default) or `quadruped`; `--body` overrides it
 //! ```
 //!
 //! Areas are searched in file order (the first containing a point gives its reading); a world
@@ -28,10 +29,11 @@
 //! coordinates beyond ±1000 m, a fuel above 10⁶, a noise above 10), `E0412` no `start` or no
 //! `goal` line, `E0413` a robot that does not fit where it starts (overlapping a wall, or where
 //! the map has no reading), a wall or area of no size, or a negative threshold, `E0417` a task
-//! mismatch.
+//! mismatch, `E0420` an unknown body.
 
 use super::maze::{Area, Heading, Maze, Rect, ANT_RADIUS};
 use super::task::Task;
+use super::BodyKind;
 use crate::diag::{did_you_mean, Diagnostic, IntoDiagnostic};
 use crate::span::{FileId, Span};
 use crate::worldtext::{self, Word};
@@ -65,6 +67,8 @@ pub struct World {
     pub fuel: Option<u64>,
     pub noise: f64,
     pub seed: u64,
+    /// The robot the world asks for (`None`: the planar robot unless `--body` says otherwise).
+    pub body: Option<BodyKind>,
 }
 
 /// Where a parsed world's parts are, for diagnostics after parsing.
@@ -85,6 +89,7 @@ pub enum WorldErrorKind {
     },
     BadNumber(String),
     BadHeading(String),
+    BadBody(String),
     UnknownTask {
         name: String,
         suggestion: Option<String>,
@@ -116,6 +121,7 @@ impl std::fmt::Display for WorldErrorKind {
             } => write!(f, "`{directive}` takes {expected}"),
             BadNumber(w) => write!(f, "`{w}` is not a valid number here"),
             BadHeading(w) => write!(f, "`{w}` is not a heading"),
+            BadBody(w) => write!(f, "unknown body `{w}`"),
             UnknownTask { name, .. } => write!(f, "unknown task `{name}`"),
             TooLarge(what) => write!(f, "too large: {what}"),
             Missing(d) => write!(f, "the world has no `{d}` line"),
@@ -139,6 +145,7 @@ impl IntoDiagnostic for WorldError {
             Arity { .. } => "E0403",
             BadNumber(_) => "E0404",
             BadHeading(_) => "E0405",
+            BadBody(_) => "E0420",
             UnknownTask { .. } => "E0406",
             TooLarge(_) => "E0411",
             Missing(_) => "E0412",
@@ -146,11 +153,15 @@ impl IntoDiagnostic for WorldError {
             TaskMismatch { .. } => "E0417",
         };
         let hint = match &self.kind {
-            UnknownDirective(_) => "the directives are `task`, `wall`, `area`, `start`, `goal`, `heading`, `front`, `side`, `probe`, `fuel`, `noise` and `seed`".to_string(),
+            UnknownDirective(_) => "the directives are `task`, `wall`, `area`, `start`, `goal`, `heading`, `front`, `side`, `probe`, `fuel`, `noise`, `seed` and `body`".to_string(),
             Duplicate(_) => "keep one of them".into(),
             Arity { .. } => "see `regusc world --env ant --task antU` for an example".into(),
             BadNumber(_) => "coordinates and sizes are decimals in metres; fuel and seed are whole numbers".into(),
             BadHeading(_) => "write `+x`, `+y`, `-x` or `-y`".into(),
+            BadBody(w) => match did_you_mean(w, BodyKind::NAMES.iter().copied()) {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => "the bodies are `planar` and `quadruped`".into(),
+            },
             UnknownTask { suggestion, .. } => match suggestion {
                 Some(s) => format!("did you mean `{s}`?"),
                 None => "the tasks are antU, antS, antPi, antW".into(),
@@ -232,6 +243,9 @@ impl World {
             let _ = writeln!(s, "fuel {f}");
         }
         let _ = writeln!(s, "noise {}", num(self.noise));
+        if let Some(b) = self.body {
+            let _ = writeln!(s, "body {}", b.name());
+        }
         let _ = writeln!(s, "seed {}", self.seed);
         s
     }
@@ -257,6 +271,7 @@ impl World {
         let mut probe: Option<(f64, f64)> = None;
         let mut fuel: Option<u64> = None;
         let mut noise: Option<f64> = None;
+        let mut body: Option<BodyKind> = None;
         let mut seed: Option<u64> = None;
         for (at, line) in worldtext::lines(text) {
             let words = worldtext::words(at, line);
@@ -382,6 +397,13 @@ impl World {
                     once(goal.is_some(), "goal")?;
                     goal = Some((coord(args[0])?, coord(args[1])?));
                 }
+                "body" => {
+                    arity(1, "body", "one body")?;
+                    once(body.is_some(), "body")?;
+                    body = Some(BodyKind::from_name(args[0].text).ok_or_else(|| {
+                        err(args[0], WorldErrorKind::BadBody(args[0].text.into()))
+                    })?);
+                }
                 "heading" => {
                     arity(1, "heading", "one heading")?;
                     once(heading.is_some(), "heading")?;
@@ -491,6 +513,7 @@ impl World {
             fuel,
             noise: noise.unwrap_or(1.0),
             seed: seed.unwrap_or(0),
+            body,
         };
         let spans = WorldSpans {
             file,
