@@ -28,6 +28,7 @@ fn main() {
             "lat" => g.lateral_gain = v,
             "latmax" => g.lateral_max = v,
             "yaw" => g.yaw_gain = v,
+            "yawto" => g.yaw_target = deg,
             "iter" => g.iterations = v as usize,
             "max" => g.max_torque = v,
             "mb" => g.multibody = v != 0.0,
@@ -42,6 +43,7 @@ fn main() {
         let (hx, hy) = h.unit();
         let mut dist = Vec::new();
         let (mut lat_max, mut lat_sum, mut up_min, mut flips) = (0.0f64, 0.0, 1.0f64, 0);
+        let (mut yaw_sum, mut yaw_n) = (0.0, 0.0);
         let mut steps = 0;
         let t = Instant::now();
         for seed in 0..episodes {
@@ -63,6 +65,8 @@ fn main() {
                     );
                 }
                 up_min = up_min.min(q.up_z());
+                yaw_sum += q.yaw().abs();
+                yaw_n += 1.0;
                 let (x, y) = q.position();
                 let lat = (-hy * (x - x0) + hx * (y - y0)).abs();
                 lat_max = lat_max.max(lat);
@@ -83,7 +87,7 @@ fn main() {
         let mean = dist.iter().sum::<f64>() / n;
         let sd = (dist.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / n).sqrt();
         println!(
-            "| {} | {:.4} | {:.4} | {:.2} | {:.2} | {:.3} | {} | {:.0} |",
+            "| {} | {:.4} | {:.4} | {:.2} | {:.2} | {:.3} | {} | {:.0} | {:.2} |",
             h.name(),
             mean,
             sd,
@@ -91,7 +95,8 @@ fn main() {
             lat_sum / n,
             up_min,
             flips,
-            steps as f64 / secs
+            steps as f64 / secs,
+            yaw_sum / yaw_n
         );
     }
 }

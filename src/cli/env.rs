@@ -47,6 +47,12 @@ where
     /// Walk with body `name` (one of [`Env::bodies`]) in this and every later episode, whatever
     /// a world names; the current episode starts again with it.
     fn set_body(&mut self, _name: &str) {}
+    /// Whether the domain's episodes have a fuel `--fuel` can set.
+    fn has_fuel() -> bool {
+        false
+    }
+    /// Episodes of `fuel` steps whatever a world says; the current episode starts again.
+    fn set_fuel(&mut self, _fuel: u64) {}
 
     fn set_recording(&mut self, on: bool);
     /// The recorded frames as text.

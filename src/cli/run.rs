@@ -48,6 +48,10 @@ pub struct RunArgs {
     /// `quadruped`); overrides a world file's `body` line.
     #[arg(long, value_name = "BODY")]
     pub body: Option<String>,
+    /// Steps per episode instead of the task's (ant: moves; default 800, the artifact's). A
+    /// deviation from the paper's setting, for bodies slower than the planar robot.
+    #[arg(long, value_name = "N")]
+    pub fuel: Option<u64>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -83,6 +87,10 @@ pub struct EvalArgs {
     /// `quadruped`); overrides the worlds' `body` lines.
     #[arg(long, value_name = "BODY")]
     pub body: Option<String>,
+    /// Steps per episode instead of the task's (ant: moves; default 800, the artifact's). A
+    /// deviation from the paper's setting, for bodies slower than the planar robot.
+    #[arg(long, value_name = "N")]
+    pub fuel: Option<u64>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -175,15 +183,71 @@ where
     Err(2)
 }
 
-/// A new episode of `task` with `body`, if given.
-pub(super) fn new_env<D: Env>(task: D::Task, body: Option<&str>) -> D
+/// `--fuel`: a positive number of steps, for domains that have a fuel; else a usage error.
+pub(super) fn fuel_flag<D: Env>(ctx: &Ctx, flag: Option<u64>) -> Result<Option<u64>, u8>
+where
+    D::State: Clone + Send + Sync,
+{
+    let Some(n) = flag else { return Ok(None) };
+    if D::has_fuel() && (1..=1_000_000).contains(&n) {
+        return Ok(Some(n));
+    }
+    let domain = D::domain_info().name;
+    let hint = if D::has_fuel() {
+        "give a fuel from 1 to 1000000".to_string()
+    } else {
+        format!("the `{domain}` domain sets its own budget: drop `--fuel`")
+    };
+    print_plain(
+        ctx,
+        &Diagnostic::error("E0514", format!("bad fuel `{n}`")).with_hint(hint),
+    );
+    Err(2)
+}
+
+/// What `--body` and `--fuel` ask of every episode.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Overrides {
+    pub body: Option<&'static str>,
+    pub fuel: Option<u64>,
+}
+
+impl Overrides {
+    pub(super) fn of<D: Env>(
+        ctx: &Ctx,
+        body: Option<&str>,
+        fuel: Option<u64>,
+    ) -> Result<Overrides, u8>
+    where
+        D::State: Clone + Send + Sync,
+    {
+        Ok(Overrides {
+            body: body_flag::<D>(ctx, body)?,
+            fuel: fuel_flag::<D>(ctx, fuel)?,
+        })
+    }
+
+    /// Apply to `d` (its current episode starts again).
+    pub(super) fn apply<D: Env>(self, d: &mut D)
+    where
+        D::State: Clone + Send + Sync,
+    {
+        if let Some(b) = self.body {
+            d.set_body(b);
+        }
+        if let Some(f) = self.fuel {
+            d.set_fuel(f);
+        }
+    }
+}
+
+/// A new episode of `task` with the overrides.
+pub(super) fn new_env<D: Env>(task: D::Task, o: Overrides) -> D
 where
     D::State: Clone + Send + Sync,
 {
     let mut d = D::new(task);
-    if let Some(b) = body {
-        d.set_body(b);
-    }
+    o.apply(&mut d);
     d
 }
 
@@ -298,7 +362,7 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
-    let body = match body_flag::<D>(ctx, a.body.as_deref()) {
+    let body = match Overrides::of::<D>(ctx, a.body.as_deref(), a.fuel) {
         Ok(b) => b,
         Err(code) => return code,
     };
@@ -511,7 +575,7 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
-    let body = match body_flag::<D>(ctx, a.body.as_deref()) {
+    let body = match Overrides::of::<D>(ctx, a.body.as_deref(), a.fuel) {
         Ok(b) => b,
         Err(code) => return code,
     };

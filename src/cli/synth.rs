@@ -1,7 +1,7 @@
 //! `regusc synth`: synthesize a program for a task from its rewards.
 
 use super::env::Env;
-use super::run::{body_flag, new_env, required_task, unknown_env};
+use super::run::{new_env, required_task, unknown_env, Overrides};
 use super::{print_plain, Ctx, Format};
 use crate::diag::Diagnostic;
 use crate::session::Session;
@@ -24,6 +24,11 @@ pub struct SynthArgs {
     #[arg(long, value_name = "BODY")]
     #[serde(default)]
     pub body: Option<String>,
+    /// Steps per episode instead of the task's (ant: moves; default 800, the artifact's): a
+    /// deviation from the paper's setting, for bodies slower than the planar robot.
+    #[arg(long, value_name = "N")]
+    #[serde(default)]
+    pub fuel: Option<u64>,
     /// The task to solve.
     #[arg(long, required_unless_present = "resume", default_value = "")]
     pub task: String,
@@ -356,7 +361,7 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
-    let body = match body_flag::<D>(ctx, a.body.as_deref()) {
+    let body = match Overrides::of::<D>(ctx, a.body.as_deref(), a.fuel) {
         Ok(b) => b,
         Err(code) => return code,
     };
@@ -549,9 +554,7 @@ where
     };
     let make = |seed: u64| {
         let mut d = D::synth_start(task, seed);
-        if let Some(b) = body {
-            d.set_body(b);
-        }
+        body.apply(&mut d);
         d
     };
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
@@ -761,6 +764,9 @@ impl<T: Copy + Send + Sync> SynthReport<'_, T> {
             };
             if let Some(b) = &self.a.body {
                 k.set_body(b);
+            }
+            if let Some(f) = self.a.fuel {
+                k.set_fuel(f);
             }
             k.set_recording(record);
             k.reset_seed(s);

@@ -55,6 +55,12 @@ impl Env for ant::Ant {
             ant::Ant::set_body(self, b);
         }
     }
+    fn has_fuel() -> bool {
+        true
+    }
+    fn set_fuel(&mut self, fuel: u64) {
+        ant::Ant::set_fuel(self, fuel);
+    }
     fn set_recording(&mut self, on: bool) {
         ant::Ant::set_recording(self, on);
     }

@@ -134,6 +134,8 @@ pub struct Ant {
     body: Body,
     /// The body the command line asked for; else the world's, else the planar robot.
     forced_body: Option<BodyKind>,
+    /// The fuel the command line asked for; else the world's, else 800.
+    forced_fuel: Option<u64>,
     heading: Heading,
     goal: (f64, f64),
     sensing: Sensing,
@@ -165,6 +167,7 @@ impl Ant {
             scene,
             body: Body::Planar(Robot::new(w.start.0, w.start.1, 0, 0.0)),
             forced_body: None,
+            forced_fuel: None,
             heading: w.heading,
             goal: w.goal,
             sensing: Sensing {
@@ -207,6 +210,17 @@ impl Ant {
     pub fn set_body(&mut self, body: BodyKind) {
         self.forced_body = Some(body);
         self.rebuild_body(body, self.start, self.noise_seed, self.noise);
+        self.restart();
+    }
+
+    /// Moves per episode whatever the worlds say (the command line's `--fuel`, a deviation from
+    /// the artifact's 800 for bodies slower than the planar robot); the current episode starts
+    /// again.
+    pub fn set_fuel(&mut self, fuel: u64) {
+        self.forced_fuel = Some(fuel);
+        self.fuel = fuel;
+        let kind = self.body_kind();
+        self.rebuild_body(kind, self.start, self.noise_seed, self.noise);
         self.restart();
     }
 
@@ -347,7 +361,7 @@ impl Domain for Ant {
         self.sensing.front = w.front.unwrap_or(self.base_front);
         self.sensing.side = w.side;
         self.sensing.probe = w.probe;
-        self.fuel = w.fuel.unwrap_or(tasks::FUEL);
+        self.fuel = self.forced_fuel.or(w.fuel).unwrap_or(tasks::FUEL);
         self.restart();
     }
 

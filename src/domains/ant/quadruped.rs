@@ -78,8 +78,10 @@ pub struct Gait {
     /// Steering: direction bend per metre of lateral offset, and its most.
     pub lateral_gain: f64,
     pub lateral_max: f64,
-    /// Yaw correction: swing share per radian of yaw.
+    /// Yaw correction: swing share per radian of yaw error.
     pub yaw_gain: f64,
+    /// The torso's yaw the correction holds [rad].
+    pub yaw_target: f64,
     /// Solver iterations per physics step.
     pub iterations: usize,
     /// The most a motor applies [N·m] (MuJoCo's gear is 150).
@@ -90,15 +92,16 @@ pub struct Gait {
 
 impl Gait {
     pub const DEFAULT: Gait = Gait {
-        freq: 2.5,
+        freq: 1.75,
         hip_amp: 30.0 * PI / 180.0,
         ankle_mid: 55.0 * PI / 180.0,
         ankle_amp: 15.0 * PI / 180.0,
         kp: 300.0,
         kd: 3.0,
-        lateral_gain: 1.0,
+        lateral_gain: 2.0,
         lateral_max: 0.7,
-        yaw_gain: 0.5,
+        yaw_gain: 3.0,
+        yaw_target: 0.0,
         iterations: 4,
         max_torque: GEAR as f64,
         multibody: false,
@@ -476,7 +479,8 @@ impl Quadruped {
         let (c, s) = (yaw.cos(), yaw.sin());
         let (bx, by) = ((c * ux + s * uy) / n, (-s * ux + c * uy) / n);
         // A positive common swing share turns the torso counter-clockwise.
-        let turn = (-g.yaw_gain * yaw).clamp(-0.5, 0.5);
+        let err = (yaw - g.yaw_target + PI).rem_euclid(TAU) - PI;
+        let turn = (-g.yaw_gain * err).clamp(-0.5, 0.5);
         let mut share = [0.0; 4];
         for (k, &(lx, ly)) in LEGS.iter().enumerate() {
             // The leg's swing tangent z × leg (unit) projected on the direction: ±1/√2 along an
