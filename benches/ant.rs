@@ -5,12 +5,15 @@
 //! - Success per maze of every library program on seeds 0..1000, with the mean number of moves
 //!   of the episodes that reach the goal (the calibration's check: how much of the 800 moves of
 //!   fuel a maze takes).
+//! - The quadruped (`--body quadruped`): physics steps per second on one thread, the wall time of
+//!   one 800-move episode against the planar robot's in the same run, and allocations per move
+//!   (resets left out: a reset builds the rapier3d world). `--quadruped` prints this section only.
 //! - Synthesis: the wall time of each stage of `programs/ant/curriculum.json` (run through the
 //!   binary, which must be built: `cargo build --release`). Pass `--no-synth` to leave it out.
 
 use rayon::prelude::*;
 use regusc::domain::{Domain, Termination};
-use regusc::domains::ant::{sim, Ant, Heading, Task};
+use regusc::domains::ant::{sim, Ant, BodyKind, Heading, Task};
 use regusc::eval::{self, Limits};
 use regusc::session::Session;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -112,8 +115,68 @@ fn episode_moves_per_second(p: &regusc::ir::Program, task: Task) -> f64 {
     best
 }
 
+/// Best of three rounds of a second: (physics steps per second, seconds per 800 moves,
+/// allocations per move) of `body` running `p` on `task`'s seeds with a fuel of 800 (the
+/// planar robot's episodes end at the goal: its time is per move, times 800).
+fn body_figures(p: &regusc::ir::Program, task: Task, body: BodyKind) -> (f64, f64, f64) {
+    let mut a = Ant::new(task).with_body(body);
+    a.set_fuel(800);
+    let (mut best_steps, mut best_episode, mut allocs) = (0.0f64, f64::MAX, 0.0f64);
+    for round in 0..3u64 {
+        let mut moves = 0u64;
+        let mut secs = 0.0;
+        let mut episodes = 0u64;
+        let mut seed = round * 1000;
+        while secs < 1.0 {
+            a.reset_seed(seed);
+            let before = ALLOCATIONS.load(Ordering::Relaxed);
+            let start = Instant::now();
+            let o = eval::run(p, &mut a, Limits::default());
+            secs += start.elapsed().as_secs_f64();
+            let after = ALLOCATIONS.load(Ordering::Relaxed);
+            allocs = allocs.max((after - before) as f64 / o.steps.max(1) as f64);
+            moves += o.steps;
+            episodes += 1;
+            seed += 1;
+        }
+        let per_move = secs / moves as f64;
+        best_steps = best_steps
+            .max((moves * regusc::domains::ant::quadruped::FRAME_SKIP as u64) as f64 / secs);
+        best_episode = best_episode.min(per_move * 800.0);
+        let _ = episodes;
+    }
+    (best_steps, best_episode, allocs)
+}
+
+fn quadruped_section() {
+    println!("## The quadruped (release, one thread)\n");
+    println!("Episodes of `antS.regus` (fuel 800; the quadruped spends it in full): the wall time per 800 moves (the interpreter and the predicates included, resets not), and the planar robot's in the same run.\n");
+    println!("| maze | quadruped physics steps/s | quadruped s per 800-move episode | planar s per 800 moves | ratio | allocations per move (quadruped, resets excluded) |");
+    println!("|---|---:|---:|---:|---:|---:|");
+    let p = compile("programs/ant/antS.regus");
+    for task in Task::ALL {
+        let (steps, ep, allocs) = body_figures(&p, task, BodyKind::Quadruped);
+        let (_, planar, _) = body_figures(&p, task, BodyKind::Planar);
+        println!(
+            "| {} | {:.0} | {:.3} | {:.5} | {:.0}× | {:.3} |",
+            task.name(),
+            steps,
+            ep,
+            planar,
+            ep / planar,
+            allocs
+        );
+    }
+    println!();
+}
+
 fn main() {
     let no_synth = std::env::args().any(|a| a == "--no-synth");
+    if std::env::args().any(|a| a == "--quadruped") {
+        quadruped_section();
+        return;
+    }
+    quadruped_section();
     let files = library();
     println!("## Throughput (release, one thread)\n");
     println!("| maze | robot steps/s | episode moves/s (`antS.regus`) | allocations per move (20 episodes, resets included) |");

@@ -191,3 +191,106 @@ fn the_u_then_s_curriculum_writes_the_library_programs() {
         assert_eq!(body(&written), body(&library), "{name}");
     }
 }
+
+/// `--body quadruped` walks the legged robot through `run` and `eval` (and a world's `body`
+/// line), `--fuel` bounds its episodes, and bad values are diagnostics.
+#[test]
+fn the_quadruped_body_through_the_binary() {
+    let dir = scratch("ant", "body");
+    let prog = root().join("programs/ant/antS.regus");
+    let prog = prog.to_str().expect("path");
+    let o = json(&[
+        "run",
+        prog,
+        "--task",
+        "antU",
+        "--seed",
+        "3",
+        "--body",
+        "quadruped",
+        "--fuel",
+        "40",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o["terminated_by"], "fuel", "{o}");
+    assert_eq!(o["steps"], 40, "{o}");
+    let e = json(&[
+        "eval",
+        prog,
+        "--task",
+        "antU",
+        "--seeds",
+        "0..2",
+        "--body",
+        "quadruped",
+        "--fuel",
+        "20",
+        "--threads",
+        "1",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(e["episodes"], 2, "{e}");
+
+    // A world naming its body; `--body` overrides it.
+    let world = regusc(&["world", "--env", "ant", "--task", "antU", "--seed", "3"]);
+    let text = String::from_utf8(world.stdout).expect("utf-8") + "body quadruped\nfuel 30\n";
+    let w = write(&dir, "q.world", &text);
+    let svg = |extra: &[&str], name: &str| {
+        let path = dir.join(name).display().to_string();
+        let mut args = vec!["run", prog, "--world", &w, "--svg", &path, "--animate"];
+        args.extend_from_slice(extra);
+        let out = regusc(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        std::fs::read_to_string(&path).expect("svg")
+    };
+    let legged = svg(&[], "q.svg");
+    let forced = svg(&["--body", "quadruped"], "q2.svg");
+    let planar = svg(&["--body", "planar"], "p.svg");
+    assert!(legged.contains("<polyline"), "no track");
+    assert_eq!(legged, forced, "the world's body is the quadruped");
+    assert_ne!(legged, planar, "--body planar overrides the world");
+
+    let out = regusc(&["run", prog, "--task", "antU", "--body", "quadrupod"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("error[E0513]") && err.contains("quadruped"),
+        "{err}"
+    );
+    let karel = root().join("programs/karel/cleanHouse.regus");
+    let out = regusc(&[
+        "run",
+        karel.to_str().expect("path"),
+        "--env",
+        "karel",
+        "--body",
+        "quadruped",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("error[E0513]") && err.contains("one body"),
+        "{err}"
+    );
+    let out = regusc(&["run", prog, "--task", "antU", "--fuel", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("error[E0514]"));
+    let bad = write(
+        &dir,
+        "bad.world",
+        &text.replace("body quadruped", "body legs"),
+    );
+    let out = regusc(&["run", prog, "--world", &bad]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("error[E0420]") && err.contains("bad.world:"),
+        "{err}"
+    );
+}

@@ -6,8 +6,12 @@
 //!   computes them from its hand-made corridor maps (thresholds, probes, line of sight).
 //! - [`sim`] is the robot: a disk of the ant's radius (0.75 m) on rapier2d, driven towards its
 //!   abstract heading with seeded noise. This stands in for the artifact's MuJoCo ant and its
-//!   learned direction primitives (whose weights the artifact does not ship); the quadruped body
-//!   is a later issue.
+//!   learned direction primitives (whose weights the artifact does not ship).
+//! - [`quadruped`] is the other body (`--body quadruped`, a world's `body quadruped`): MuJoCo's
+//!   Ant on rapier3d walking on four gait controllers, one per world direction; `move()` is five
+//!   physics steps of its gait. The predicates read the same map at the torso's position; a robot
+//!   that falls over ends its run as a failure. It walks about a quarter as fast as the planar
+//!   robot (`bench/ant.md`), so `--fuel` may raise the 800 moves, a named deviation.
 //! - `move()` is one control step (0.05 s, 0.1 m at nominal speed; the calibration is in [`sim`]
 //!   and `bench/ant.md`) and costs one unit of fuel; the fuel is 800 moves. `turnLeft()` and
 //!   `turnRight()` only change the abstract heading (`+x → +y → -x → -y`), cost nothing and do not

@@ -457,6 +457,21 @@ impl Quadruped {
         out
     }
 
+    /// Turns the whole robot upside down about the torso's centre (tests of the flip).
+    #[cfg(test)]
+    pub(crate) fn knock_over(&mut self) {
+        let centre = self.phys.bodies[self.torso].translation();
+        let turn = Rotation::from_rotation_x(std::f32::consts::PI);
+        let mut handles = vec![self.torso];
+        handles.extend(self.links.iter().flatten());
+        for h in handles {
+            let b = &mut self.phys.bodies[h];
+            let p = centre + turn * (b.translation() - centre);
+            let r = turn * *b.rotation();
+            b.set_position(Pose::from_parts(p, r), true);
+        }
+    }
+
     /// One control step walking towards `h`: `FRAME_SKIP` physics steps of the gait.
     pub fn step(&mut self, h: Heading) {
         if self.flipped {

@@ -427,3 +427,112 @@ fn pictures_show_the_maze_and_the_run() {
     let still = render::svg(&a, f, false);
     assert!(!still.contains("animateTransform") && still.contains("#2ca02c"));
 }
+
+/// Each direction gait walks its way on a flat floor, with a bounded drift and upright.
+#[test]
+fn the_quadruped_walks_the_four_directions() {
+    use super::quadruped::{Gait, Quadruped};
+    for h in Heading::ALL {
+        let mut q = Quadruped::new(0.0, 0.0, &[], 3, 1.0, Gait::DEFAULT);
+        let (x0, y0) = q.position();
+        for _ in 0..120 {
+            q.step(h);
+            assert!(q.up_z() > 0.9, "{h:?}: up·z {}", q.up_z());
+        }
+        let (hx, hy) = h.unit();
+        let (dx, dy) = (q.position().0 - x0, q.position().1 - y0);
+        let along = hx * dx + hy * dy;
+        let side = (-hy * dx + hx * dy).abs();
+        // About 0.024 m per move (`bench/ant.md`).
+        assert!(along > 1.5, "{h:?}: {along} m along");
+        assert!(side < 0.6, "{h:?}: {side} m sideways");
+        assert!(!q.flipped());
+        assert_eq!(q.physics_steps(), 120 * 5);
+    }
+}
+
+/// A quadruped episode is a function of its seed, and a copy taken mid-episode goes on exactly
+/// as the original; the predicates read the torso's position.
+#[test]
+fn quadruped_episodes_are_deterministic_and_copy_exactly() {
+    let mut a = Ant::new(Task::AntU).with_body(BodyKind::Quadruped);
+    a.reset_seed(5);
+    assert_eq!(a.body_kind(), BodyKind::Quadruped);
+    let mut b = a.clone();
+    for _ in 0..30 {
+        a.skill(MOVE, &[]);
+        b.skill(MOVE, &[]);
+    }
+    assert_eq!(a.position(), b.position());
+    let mut c = a.clone();
+    for k in 0..30 {
+        let s = if k == 10 { TURN_LEFT } else { MOVE };
+        a.skill(s, &[]);
+        c.skill(s, &[]);
+        assert_eq!(a.position(), c.position(), "move {k}");
+    }
+    let (x, y) = a.position();
+    assert_eq!(
+        a.percept(),
+        a.maze().percept(x, y, a.heading(), a.sensing()),
+        "the map is read at the torso"
+    );
+    // Another seed: another start.
+    let mut d = Ant::new(Task::AntU).with_body(BodyKind::Quadruped);
+    d.reset_seed(6);
+    assert_ne!(
+        d.position(),
+        Ant::new(Task::AntU)
+            .with_body(BodyKind::Quadruped)
+            .position()
+    );
+    // A reset keeps the body; the planar robot is the default.
+    d.reset_seed(7);
+    assert_eq!(d.body_kind(), BodyKind::Quadruped);
+    assert_eq!(Ant::new(Task::AntU).body_kind(), BodyKind::Planar);
+}
+
+/// A world's `body` line picks the robot; a bad one is a diagnostic.
+#[test]
+fn a_world_names_its_body() {
+    let mut w = Task::AntS.generate(2);
+    w.body = Some(BodyKind::Quadruped);
+    let text = w.to_text();
+    assert!(text.contains("\nbody quadruped\n"), "{text}");
+    let back = World::parse(&text).expect("parses");
+    assert_eq!(back, w);
+    let mut a = Ant::new(Task::AntS);
+    a.reset_state(&back);
+    assert_eq!(a.body_kind(), BodyKind::Quadruped);
+    // The command line's body wins over the world's.
+    let mut p = Ant::new(Task::AntS).with_body(BodyKind::Planar);
+    p.reset_state(&back);
+    assert_eq!(p.body_kind(), BodyKind::Planar);
+    let bad = text.replace("body quadruped", "body quadrupod");
+    let d = World::parse(&bad).expect_err("bad body").into_diagnostic();
+    assert_eq!(d.code, "E0420");
+    assert!(
+        d.hint.as_deref().unwrap_or("").contains("quadruped"),
+        "{d:?}"
+    );
+}
+
+/// A robot that falls over ends its run as a failure.
+#[test]
+fn a_flipped_quadruped_fails() {
+    let mut a = Ant::new(Task::AntU).with_body(BodyKind::Quadruped);
+    a.reset_seed(1);
+    assert_eq!(a.status(), None);
+    if let Body::Quadruped(q) = &mut a.body {
+        q.knock_over();
+    }
+    a.skill(MOVE, &[]);
+    assert_eq!(a.status(), Some(Termination::Failure));
+    // A fuel override bounds the episode.
+    let mut f = Ant::new(Task::AntU);
+    f.set_fuel(3);
+    for _ in 0..3 {
+        f.skill(MOVE, &[]);
+    }
+    assert_eq!(f.status(), Some(Termination::Fuel));
+}
