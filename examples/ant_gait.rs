@@ -51,7 +51,7 @@ fn main() {
             let (x0, y0) = q.position();
             for _ in 0..moves {
                 q.step(h);
-                if trace && seed == 0 && q.physics_steps() % 100 == 0 {
+                if trace && seed == 0 && q.physics_steps().is_multiple_of(100) {
                     let (x, y) = q.position();
                     eprintln!(
                         "{} t {:.1} x {:.2} y {:.2} z {:.3} up {:.3} yaw {:.3}",

@@ -66,8 +66,10 @@ impl BodyKind {
     }
 }
 
-/// The robot of an episode.
+/// The robot of an episode. The planar robot stays inline (a reset of the default body allocates
+/// nothing); the quadruped's rapier3d world is boxed.
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)]
 enum Body {
     Planar(Robot),
     Quadruped(Box<Quadruped>),
