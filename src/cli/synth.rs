@@ -589,15 +589,27 @@ where
     if show {
         errln!();
     }
-    let text = program_text(
+    let mut text = program_text(
         &a.env,
         a.seed,
         D::task_name(task),
         &result,
         cfg.params.maximize,
     );
+    // `--body` and `--fuel` change what the program was found for: the header says so.
+    let mut extra = String::new();
+    if let Some(b) = body.body {
+        extra.push_str(&format!(" --body {b}"));
+    }
+    if let Some(f) = body.fuel {
+        extra.push_str(&format!(" --fuel {f}"));
+    }
+    if !extra.is_empty() {
+        let at = format!("--seed {}`.", a.seed);
+        text = text.replacen(&at, &format!("--seed {}{extra}`.", a.seed), 1);
+    }
     let title = format!(
-        "regusc synth --env {} --task {} --seed {}",
+        "regusc synth --env {} --task {} --seed {}{extra}",
         info.name,
         D::task_name(task),
         a.seed
