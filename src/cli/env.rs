@@ -55,6 +55,21 @@ where
         stem: Option<Self::Task>,
     ) -> Result<Self::Task, Diagnostic>;
 
+    /// The bodies the domain's robot may have (`--body`; the first is the default). Empty: the
+    /// domain has one.
+    fn bodies() -> &'static [&'static str] {
+        &[]
+    }
+    /// Walk with body `name` (one of [`Env::bodies`]) in this and every later episode, whatever
+    /// a world names; the current episode starts again with it.
+    fn set_body(&mut self, _name: &str) {}
+    /// Whether the domain's episodes have a fuel `--fuel` can set.
+    fn has_fuel() -> bool {
+        false
+    }
+    /// Episodes of `fuel` steps whatever a world says; the current episode starts again.
+    fn set_fuel(&mut self, _fuel: u64) {}
+
     fn set_recording(&mut self, on: bool);
     /// The recorded frames as text.
     fn ascii_frames(&self, colour: bool) -> Vec<String>;

@@ -48,6 +48,14 @@ pub struct RunArgs {
     /// Check every `@pre` on entry and `@post` on exit; stop at the first violated one.
     #[arg(long)]
     pub check_annotations: bool,
+    /// The robot's body, for domains that have several (ant: `planar`, the default, or
+    /// `quadruped`); overrides a world file's `body` line.
+    #[arg(long, value_name = "BODY")]
+    pub body: Option<String>,
+    /// Steps per episode instead of the task's (ant: moves; default 800, the artifact's). A
+    /// deviation from the paper's setting, for bodies slower than the planar robot.
+    #[arg(long, value_name = "N")]
+    pub fuel: Option<u64>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -87,6 +95,14 @@ pub struct EvalArgs {
     /// sample of the rest; at most 200, and 4 MB of pictures).
     #[arg(long, value_name = "N", default_value_t = 16)]
     pub report_episodes: usize,
+    /// The robot's body, for domains that have several (ant: `planar`, the default, or
+    /// `quadruped`); overrides the worlds' `body` lines.
+    #[arg(long, value_name = "BODY")]
+    pub body: Option<String>,
+    /// Steps per episode instead of the task's (ant: moves; default 800, the artifact's). A
+    /// deviation from the paper's setting, for bodies slower than the planar robot.
+    #[arg(long, value_name = "N")]
+    pub fuel: Option<u64>,
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
 }
@@ -151,6 +167,100 @@ where
             Err(2)
         }
     }
+}
+
+/// `--body`: one of the domain's bodies, else a usage error.
+pub(super) fn body_flag<D: Env>(ctx: &Ctx, flag: Option<&str>) -> Result<Option<&'static str>, u8>
+where
+    D::State: Clone + Send + Sync,
+{
+    let Some(name) = flag else { return Ok(None) };
+    let bodies = D::bodies();
+    if let Some(b) = bodies.iter().find(|b| **b == name) {
+        return Ok(Some(b));
+    }
+    let domain = D::domain_info().name;
+    let hint = if bodies.is_empty() {
+        format!("the `{domain}` domain has one body: drop `--body`")
+    } else {
+        match diag::did_you_mean(name, bodies.iter().copied()) {
+            Some(s) => format!("did you mean `{s}`?"),
+            None => format!("the `{domain}` bodies are: {}", bodies.join(", ")),
+        }
+    };
+    print_plain(
+        ctx,
+        &Diagnostic::error("E0515", format!("unknown body `{name}`")).with_hint(hint),
+    );
+    Err(2)
+}
+
+/// `--fuel`: a positive number of steps, for domains that have a fuel; else a usage error.
+pub(super) fn fuel_flag<D: Env>(ctx: &Ctx, flag: Option<u64>) -> Result<Option<u64>, u8>
+where
+    D::State: Clone + Send + Sync,
+{
+    let Some(n) = flag else { return Ok(None) };
+    if D::has_fuel() && (1..=1_000_000).contains(&n) {
+        return Ok(Some(n));
+    }
+    let domain = D::domain_info().name;
+    let hint = if D::has_fuel() {
+        "give a fuel from 1 to 1000000".to_string()
+    } else {
+        format!("the `{domain}` domain sets its own budget: drop `--fuel`")
+    };
+    print_plain(
+        ctx,
+        &Diagnostic::error("E0514", format!("bad fuel `{n}`")).with_hint(hint),
+    );
+    Err(2)
+}
+
+/// What `--body` and `--fuel` ask of every episode.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Overrides {
+    pub body: Option<&'static str>,
+    pub fuel: Option<u64>,
+}
+
+impl Overrides {
+    pub(super) fn of<D: Env>(
+        ctx: &Ctx,
+        body: Option<&str>,
+        fuel: Option<u64>,
+    ) -> Result<Overrides, u8>
+    where
+        D::State: Clone + Send + Sync,
+    {
+        Ok(Overrides {
+            body: body_flag::<D>(ctx, body)?,
+            fuel: fuel_flag::<D>(ctx, fuel)?,
+        })
+    }
+
+    /// Apply to `d` (its current episode starts again).
+    pub(super) fn apply<D: Env>(self, d: &mut D)
+    where
+        D::State: Clone + Send + Sync,
+    {
+        if let Some(b) = self.body {
+            d.set_body(b);
+        }
+        if let Some(f) = self.fuel {
+            d.set_fuel(f);
+        }
+    }
+}
+
+/// A new episode of `task` with the overrides.
+pub(super) fn new_env<D: Env>(task: D::Task, o: Overrides) -> D
+where
+    D::State: Clone + Send + Sync,
+{
+    let mut d = D::new(task);
+    o.apply(&mut d);
+    d
 }
 
 /// `--env` of the commands that run no program file (`synth`, `world`, `curriculum`): an unknown
@@ -264,6 +374,10 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
+    let body = match Overrides::of::<D>(ctx, a.body.as_deref(), a.fuel) {
+        Ok(b) => b,
+        Err(code) => return code,
+    };
     let world = match &a.world {
         Some(p) => match load_world::<D>(ctx, &mut s, p, a.format) {
             Ok(w) => Some(w),
@@ -291,6 +405,7 @@ where
             return 2;
         }
     };
+    body.apply(&mut env);
     env.set_recording(a.render || a.svg.is_some());
     match &world {
         Some((w, _, _)) => env.reset_state(w),
@@ -479,6 +594,10 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
+    let body = match Overrides::of::<D>(ctx, a.body.as_deref(), a.fuel) {
+        Ok(b) => b,
+        Err(code) => return code,
+    };
     // Every episode runs the same task: the flag's, else the first world's, else the file stem's.
     let mut task = flag;
     let mut worlds: Vec<(D::State, FileId)> = Vec::new();
@@ -530,7 +649,11 @@ where
     }
     // Checked above: every worker's episode is drawn at the same side.
     let size = a.size;
-    let fresh = move || super::env::episode::<D>(task, size).unwrap_or_else(|_| D::new(task));
+    let fresh = move || {
+        let mut d = super::env::episode::<D>(task, size).unwrap_or_else(|_| D::new(task));
+        body.apply(&mut d);
+        d
+    };
     let pool = match rayon::ThreadPoolBuilder::new()
         .num_threads(a.threads.unwrap_or(0))
         .build()

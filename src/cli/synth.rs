@@ -1,7 +1,7 @@
 //! `regusc synth`: synthesize a program for a task from its rewards.
 
 use super::env::Env;
-use super::run::{required_task, unknown_env};
+use super::run::{new_env, required_task, unknown_env, Overrides};
 use super::{print_plain, Ctx, Format};
 use crate::diag::Diagnostic;
 use crate::session::Session;
@@ -19,6 +19,16 @@ pub struct SynthArgs {
     /// The environment.
     #[arg(long, default_value = "karel")]
     pub env: String,
+    /// The robot's body, for domains that have several (ant: `planar`, the default, or
+    /// `quadruped`): the search and the validation run with it.
+    #[arg(long, value_name = "BODY")]
+    #[serde(default)]
+    pub body: Option<String>,
+    /// Steps per episode instead of the task's (ant: moves; default 800, the artifact's): a
+    /// deviation from the paper's setting, for bodies slower than the planar robot.
+    #[arg(long, value_name = "N")]
+    #[serde(default)]
+    pub fuel: Option<u64>,
     /// The task to solve.
     #[arg(long, required_unless_present = "resume", default_value = "")]
     pub task: String,
@@ -361,6 +371,10 @@ where
         Ok(t) => t,
         Err(code) => return code,
     };
+    let body = match Overrides::of::<D>(ctx, a.body.as_deref(), a.fuel) {
+        Ok(b) => b,
+        Err(code) => return code,
+    };
     let info = D::domain_info();
     if a.timeout.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
         print_plain(
@@ -551,13 +565,17 @@ where
             .max_memory
             .map(|b| Arc::new(synth::complete::MemoryBound::new(b))),
     };
-    let make = |seed: u64| D::synth_start(task, seed);
+    let make = |seed: u64| {
+        let mut d = D::synth_start(task, seed);
+        body.apply(&mut d);
+        d
+    };
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
         synth::validate_with(
             Session::with_env(info.name),
             source,
             seeds,
-            &|| D::new(task),
+            &|| new_env::<D>(task, body),
             &|d: &mut D, seed| d.synth_reset(seed),
         )
     };
@@ -588,15 +606,27 @@ where
     if show {
         errln!();
     }
-    let text = program_text(
+    let mut text = program_text(
         &a.env,
         a.seed,
         D::task_name(task),
         &result,
         cfg.params.maximize,
     );
+    // `--body` and `--fuel` change what the program was found for: the header says so.
+    let mut extra = String::new();
+    if let Some(b) = body.body {
+        extra.push_str(&format!(" --body {b}"));
+    }
+    if let Some(f) = body.fuel {
+        extra.push_str(&format!(" --fuel {f}"));
+    }
+    if !extra.is_empty() {
+        let at = format!("--seed {}`.", a.seed);
+        text = text.replacen(&at, &format!("--seed {}{extra}`.", a.seed), 1);
+    }
     let title = format!(
-        "regusc synth --env {} --task {} --seed {}",
+        "regusc synth --env {} --task {} --seed {}{extra}",
         info.name,
         D::task_name(task),
         a.seed
@@ -767,6 +797,12 @@ impl<T: Copy + Send + Sync> SynthReport<'_, T> {
             } else {
                 D::new(task)
             };
+            if let Some(b) = &self.a.body {
+                k.set_body(b);
+            }
+            if let Some(f) = self.a.fuel {
+                k.set_fuel(f);
+            }
             k.set_recording(record);
             k.reset_seed(s);
             k
