@@ -14,6 +14,7 @@ pub mod geom;
 pub mod highway;
 pub mod karel;
 pub mod minigrid;
+pub mod physics3d;
 
 /// Every domain this build knows, in the order `--help` and diagnostics list them.
 pub static ALL: [&DomainInfo; 5] = [

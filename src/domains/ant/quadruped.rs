@@ -34,6 +34,7 @@
 //! nothing.
 
 use super::maze::{Heading, Rect};
+use crate::domains::physics3d::Physics;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::*;
@@ -111,59 +112,6 @@ impl Gait {
 /// The four legs' directions in the torso's frame (front left, front right, back left, back
 /// right as the XML lists them); legs 0 and 2, and 1 and 3, are diagonal pairs.
 const LEGS: [(f64, f64); 4] = [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)];
-
-/// The physics state. `PhysicsPipeline` is a workspace, so a clone starts a fresh one.
-struct Physics {
-    params: IntegrationParameters,
-    pipeline: PhysicsPipeline,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    joints: ImpulseJointSet,
-    multibody: MultibodyJointSet,
-    soft: SoftBodySet,
-    ccd: CCDSolver,
-}
-
-impl Clone for Physics {
-    fn clone(&self) -> Physics {
-        Physics {
-            params: self.params,
-            pipeline: PhysicsPipeline::new(),
-            islands: self.islands.clone(),
-            broad_phase: self.broad_phase.clone(),
-            narrow_phase: self.narrow_phase.clone(),
-            bodies: self.bodies.clone(),
-            colliders: self.colliders.clone(),
-            joints: self.joints.clone(),
-            multibody: self.multibody.clone(),
-            soft: self.soft.clone(),
-            ccd: self.ccd.clone(),
-        }
-    }
-}
-
-impl Physics {
-    fn step(&mut self) {
-        self.pipeline.step(
-            Vector::new(0.0, 0.0, -9.81),
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.joints,
-            &mut self.multibody,
-            &mut self.soft,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
-    }
-}
 
 /// A joint of either kind.
 #[derive(Clone, Copy, Debug)]

@@ -21,6 +21,7 @@
 //!
 //! Positions are reported in MuJoCo's world frame (z up, the table top at 0.4).
 
+use crate::domains::physics3d::Physics;
 use ::nalgebra::Vector3;
 use rapier3d::prelude::*;
 
@@ -109,65 +110,6 @@ pub struct Layout {
     pub hook: Option<V3>,
     /// Fixed boxes on the table: centre and half extents.
     pub bumps: Vec<(V3, V3)>,
-}
-
-/// The physics state. `PhysicsPipeline` is a workspace, so a clone starts a fresh one.
-struct Physics {
-    params: IntegrationParameters,
-    pipeline: PhysicsPipeline,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    joints: ImpulseJointSet,
-    multibody: MultibodyJointSet,
-    soft: SoftBodySet,
-    ccd: CCDSolver,
-}
-
-impl Clone for Physics {
-    fn clone(&self) -> Physics {
-        Physics {
-            params: self.params,
-            pipeline: PhysicsPipeline::new(),
-            islands: self.islands.clone(),
-            broad_phase: self.broad_phase.clone(),
-            narrow_phase: self.narrow_phase.clone(),
-            bodies: self.bodies.clone(),
-            colliders: self.colliders.clone(),
-            joints: self.joints.clone(),
-            multibody: self.multibody.clone(),
-            soft: self.soft.clone(),
-            ccd: self.ccd.clone(),
-        }
-    }
-}
-
-impl Physics {
-    fn step(&mut self) {
-        self.pipeline.step(
-            Vector::new(0.0, 0.0, -9.81),
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.joints,
-            &mut self.multibody,
-            &mut self.soft,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
-    }
-}
-
-impl std::fmt::Debug for Physics {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("Physics { .. }")
-    }
 }
 
 /// A Fetch scene.
