@@ -147,6 +147,12 @@ pub struct SynthArgs {
     /// (default 32 for highway).
     #[arg(long, value_name = "N")]
     pub elite: Option<usize>,
+    /// Maximizing with `--checks`: how many of each completion's best complete programs on the
+    /// search seeds are scored by their mean over the search and the check seeds together, the
+    /// others dropped (default 8 for highway; 0: the search seeds alone, the artifact's way).
+    #[arg(long, value_name = "N")]
+    #[serde(default)]
+    pub screen: Option<usize>,
     /// ACTION-LAZYBRANCH may also put a branch before the run of `if`s that precedes the call,
     /// up to the enclosing loop body: the artifact's case 1 (default false; true for highway).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
@@ -479,6 +485,9 @@ where
     }
     if let Some(n) = a.elite {
         params.elite = n;
+    }
+    if let Some(n) = a.screen {
+        params.screen = n;
     }
     if let Some(on) = a.close_exiting_loops {
         params.close_exiting_loops = on;
@@ -890,16 +899,24 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
     } else {
         " within the budget"
     };
+    let checks = match r.check_seeds.as_slice() {
+        [] => String::new(),
+        [one] => format!(" and on the check seed {one}"),
+        [first, second, ..] => format!(
+            " and on {} check seeds ({first}, {second}, ...)",
+            r.check_seeds.len()
+        ),
+    };
     match (&r.source, &r.validation) {
         (Some(_), Some(v)) if maximize => {
             match &r.selection {
                 None => header.push(format!(
-                    "// The best mean reward found on the search seeds {seeds}: {:.3}{stopped}.",
+                    "// The best mean reward found on the search seeds {seeds}{checks}: {:.3}{stopped}.",
                     r.search_reward
                 )),
                 Some(s) => {
                     header.push(format!(
-                        "// Mean reward {:.3} on the search seeds {seeds}{stopped}: the {} of the {} best there,",
+                        "// Mean reward {:.3} on the search seeds {seeds}{checks}{stopped}: the {} of the {} best there,",
                         r.search_reward,
                         ordinal(s.rank + 1),
                         s.candidates
@@ -920,14 +937,6 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
             ));
         }
         (Some(_), Some(v)) => {
-            let checks = match r.check_seeds.as_slice() {
-                [] => String::new(),
-                [one] => format!(" and on the check seed {one}"),
-                [first, second, ..] => format!(
-                    " and on {} check seeds ({first}, {second}, ...)",
-                    r.check_seeds.len()
-                ),
-            };
             header.push(format!("// Reward 1 on the search seeds {seeds}{checks}."));
             let joined = (v.seeds.end - v.seeds.start) as usize - v.counted;
             header.push(format!(

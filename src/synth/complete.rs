@@ -163,6 +163,11 @@ pub struct Params {
     pub survive: bool,
     /// Maximizing: how many of the best complete programs to keep for selection (see [`Elite`]).
     pub elite: usize,
+    /// Maximizing with check seeds (`synth::Config::checks`): how many of a completion's best
+    /// complete programs by their mean on the search seeds are scored by their mean over the
+    /// search and the check seeds together (see `Search::rescore`). 0: the search seeds alone,
+    /// the artifact's way.
+    pub screen: usize,
     /// At most this many queued candidates keep the runs they paused in (an environment state
     /// and the conditions per search seed, for their children to go on from). Past it, the
     /// worst half loses them: a child of one of those runs from the start — the same program
@@ -204,6 +209,7 @@ impl Default for Params {
             maximize: false,
             survive: false,
             elite: 0,
+            screen: 0,
             cached_runs: 20_000,
         }
     }
@@ -443,6 +449,11 @@ struct Search<'e, 'a, D> {
     best: f64,
     best_program: Option<Vec<Stmt>>,
     elite: Elite,
+    /// Maximizing with check seeds: the search-seed means of the programs re-scored so far, the
+    /// best [`Params::screen`] of them, best first.
+    screen: Vec<f64>,
+    /// The programs re-scored so far with their means over the search and check seeds.
+    rescored: Vec<(f64, Vec<Stmt>)>,
 }
 
 /// Complete `sketch` (statements with `Hole(Block)` holes). Deterministic given `rng`'s state.
@@ -488,6 +499,8 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
         best: f64::NEG_INFINITY,
         best_program: None,
         elite: Elite::new(if params.maximize { params.elite } else { 0 }),
+        screen: Vec::new(),
+        rescored: Vec::new(),
     };
     s.set_stage(&goals, &horizons, 0);
     let budget = if count_loops(&sketch) >= 2 {
@@ -820,11 +833,61 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     }
 
     fn note_best(&mut self, prog: &[Stmt], mean: f64) {
+        let mean = if self.params.maximize && self.params.screen > 0 && !self.checks.is_empty() {
+            match self.rescore(prog, mean) {
+                Some(m) => m,
+                None => return,
+            }
+        } else {
+            mean
+        };
         self.elite.offer(mean, prog);
         if mean > self.best {
             self.best = mean;
             self.best_program = Some(prog.to_vec());
         }
+    }
+
+    /// Maximizing with check seeds: a complete program among the [`Params::screen`] best of this
+    /// completion by its mean on the search seeds is scored by its mean over the search and the
+    /// check seeds together (its runs on the checks leave it as it is); `None` for one below
+    /// them, which is then neither the best nor in the elite. On a few stochastic seeds the best
+    /// means are mostly luck; the checks rank the programs that look best there.
+    fn rescore(&mut self, prog: &[Stmt], mean: f64) -> Option<f64> {
+        if let Some((m, _)) = self
+            .rescored
+            .iter()
+            .find(|(_, p)| prog::same_shape(p, prog))
+        {
+            return Some(*m);
+        }
+        let k = self.params.screen;
+        if self.screen.len() >= k && self.screen.last().is_some_and(|&m| mean <= m) {
+            return None;
+        }
+        let at = self.screen.partition_point(|&m| m >= mean);
+        self.screen.insert(at, mean);
+        self.screen.truncate(k);
+        use rayon::prelude::*;
+        let table = self.env.table;
+        let runs: Vec<(f64, u64)> = self
+            .checks
+            .par_iter()
+            .map(|c| {
+                let mut copy = prog.to_vec();
+                let mut d = self.staged(c);
+                let run = exec::run(&mut copy, &mut d, table, Mode::Forced);
+                (run.reward, run.skills)
+            })
+            .collect();
+        let mut total = mean * self.starts.len() as f64;
+        for (reward, skills) in runs {
+            total += reward;
+            self.counters.env_steps += skills;
+        }
+        let m = total / (self.starts.len() + self.checks.len()) as f64;
+        self.rescored.push((m, prog.to_vec()));
+        Some(m)
     }
 
     /// Run a candidate on the search seed (inferring conditions) and on the others (on copies),

@@ -660,6 +660,94 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
     assert!((e["success_rate"].as_f64().expect("rate") - driven).abs() < 1e-9);
 }
 
+/// `--screen`: the best complete programs of a maximizing search are ranked by their mean over
+/// the search and the check seeds together, and the reported best is that mean (re-run through
+/// `regusc run`); without it, the check seeds do not count.
+#[test]
+fn a_screened_highway_search_ranks_its_best_programs_on_the_check_seeds_too() {
+    use crate::support::{regusc, scratch, write};
+    let dir = scratch("synth", "highway-screen");
+    let search = |screen: &str| -> serde_json::Value {
+        let out = regusc(&[
+            "synth",
+            "--env",
+            "highway",
+            "--task",
+            "highway",
+            "--max-env-steps",
+            "20000",
+            "--holdout",
+            "20",
+            "--select",
+            "0",
+            "--checks",
+            "4",
+            "--screen",
+            screen,
+            "--format",
+            "json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).expect("json")
+    };
+    let seeds_of = |v: &serde_json::Value, key: &str| -> Vec<u64> {
+        v[key]
+            .as_array()
+            .expect("seeds")
+            .iter()
+            .map(|s| s.as_u64().expect("seed"))
+            .collect()
+    };
+    let mean_on = |program: &str, name: &str, seeds: &[u64]| -> f64 {
+        let file = write(&dir, name, program);
+        let mut total = 0.0;
+        for s in seeds {
+            let task = if (s / 1000) % 2 == 0 {
+                "highwaySparse"
+            } else {
+                "highway"
+            };
+            let run = regusc(&[
+                "run",
+                &file,
+                "--env",
+                "highway",
+                "--task",
+                task,
+                "--seed",
+                &s.to_string(),
+                "--format",
+                "json",
+            ]);
+            let r: serde_json::Value = serde_json::from_slice(&run.stdout).expect("json");
+            total += r["reward"].as_f64().expect("reward");
+        }
+        total / seeds.len() as f64
+    };
+    let screened = search("2");
+    let checks = seeds_of(&screened, "check_seeds");
+    assert_eq!(checks, vec![500, 1500, 2500, 3500]);
+    let mut all = seeds_of(&screened, "search_seeds");
+    all.extend(&checks);
+    let program = screened["program"].as_str().expect("program");
+    assert!(
+        program.contains("and on 4 check seeds (500, 1500, ...)"),
+        "{program}"
+    );
+    let best = screened["search_reward"].as_f64().expect("reward");
+    let m = mean_on(program, "screened.regus", &all);
+    assert!((m - best).abs() < 1e-9, "{m} vs {best}");
+    let plain = search("0");
+    let program = plain["program"].as_str().expect("program");
+    let best = plain["search_reward"].as_f64().expect("reward");
+    let m = mean_on(program, "plain.regus", &seeds_of(&plain, "search_seeds"));
+    assert!((m - best).abs() < 1e-9, "{m} vs {best}");
+}
+
 /// `while (true)` is a sketch the completer accepts (the artifact's `WHILE(all_true)`), and the
 /// program it completes keeps the loop.
 #[test]

@@ -29,6 +29,18 @@
 //!   be survived (`while (true) { slower(); }` survives 299 of seeds 0..300), but three dense
 //!   seeds that a fast program survives are rare, so the rule mostly selects for slowness.
 
+//! - Measured and left off: re-scoring the best complete programs on check seeds (`--checks 30
+//!   --screen 8`: each completion's 8 best programs on the search seeds are ranked by their mean
+//!   over the 6 search and 30 check seeds, `complete::Params::screen`). At the default budget the
+//!   held-out dense means for search seeds 0..3 are the same (5.7, 3.1, 3.9, 4.4). What changes
+//!   them is the budget: with `--max-env-steps 1200000` (six times the artifact's; 35–75 s here
+//!   with other work on the cores) they are 3.4, 3.5, 9.1, 9.5 without re-scoring and 5.7, 3.1,
+//!   9.1, 11.4 with it (seeds 4..7 with it: 8.6, 4.6, 5.7, 8.6; mean 7.1 over 0..7 against the
+//!   artifact program's 8.84). Seeds 0, 1, 5 and 6 end in one program of mean about 15 on the 36
+//!   seeds: every completion starts its loop body with `laneRight()` (the first reward), so
+//!   the branches grow around `if (not rightIsClear())`, and no completion of 80 (or 200) pops
+//!   reaches the shape of the hand-written `highway.cautious.regus` (a front check first).
+
 use super::{Highway, Task};
 use crate::domain::Domain;
 use crate::synth::Config;
