@@ -53,7 +53,17 @@ pub struct CurriculumArgs {
     /// `regusc synth --max-memory`: `512M`, `4G`).
     #[arg(long, value_name = "SIZE", value_parser = super::synth::parse_size)]
     pub max_memory: Option<u64>,
+    /// Shift every task's search seed by N (a step's `seed`, default 0, plus N): another search
+    /// of the same curriculum. Write each shift to its own `--out` (a rerun keeps the programs
+    /// already there).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub seed: u64,
 }
+
+/// The seeds every accepted program is also measured on, apart from the evaluation seeds (which
+/// the search validates on, and whose failures join its search seeds): no search, check or
+/// evaluation seed is among them.
+pub const FRESH_SEEDS: std::ops::Range<u64> = 100_000..101_000;
 
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
@@ -184,6 +194,10 @@ struct Row {
     programs: u64,
     env_steps: u64,
     success: Option<f64>,
+    /// The written program's success on [`FRESH_SEEDS`].
+    fresh: Option<f64>,
+    /// The search's seeds (none for a program read back).
+    search_seeds: Vec<u64>,
 }
 
 pub(crate) fn curriculum(ctx: &Ctx, a: CurriculumArgs) -> u8 {
@@ -372,6 +386,12 @@ where
                 programs: 0,
                 env_steps: 0,
                 success: Some(ok as f64 / rewards.len().max(1) as f64),
+                fresh: {
+                    let f = validate(&source, FRESH_SEEDS);
+                    let ok = f.iter().filter(|r| **r >= 1.0 - 1e-9).count();
+                    Some(ok as f64 / f.len().max(1) as f64)
+                },
+                search_seeds: Vec::new(),
             });
             record(&mut skills);
             continue;
@@ -491,7 +511,7 @@ where
             }
         };
         let mut cfg = D::synth_config(task);
-        cfg.seed = step.seed.unwrap_or(0);
+        cfg.seed = step.seed.unwrap_or(0).saturating_add(a.seed);
         if let Some(n) = step.seeds {
             cfg.seeds = n;
         }
@@ -605,6 +625,7 @@ where
             "curriculum_task": rows.len(),
             "step": format!("{step:?}"),
             "no_curriculum": a.no_curriculum,
+            "seed_shift": a.seed,
         });
         if !a.fresh && checkpoint.exists() {
             match synth::checkpoint::load(&checkpoint) {
@@ -673,6 +694,8 @@ where
             programs: r.counters.programs,
             env_steps: r.counters.env_steps,
             success,
+            fresh: None,
+            search_seeds: r.search_seeds.clone(),
         });
         let Some(source) = r.source.as_ref().filter(|_| solved || a.keep_going) else {
             // For the record: the best program, which later tasks do not use.
@@ -700,16 +723,32 @@ where
         // On every evaluation seed, those that joined the search included (the library's tests
         // hold the header to this).
         let rewards = validate(source, eval.clone());
-        let n = rewards.len().max(1) as f64;
+        // Leaving out any seed the search or its checks used (many checks reach this far).
+        let fresh: Vec<f64> = FRESH_SEEDS
+            .zip(validate(source, FRESH_SEEDS))
+            .filter(|(s, _)| !r.search_seeds.contains(s) && !r.check_seeds.contains(s))
+            .map(|(_, reward)| reward)
+            .collect();
+        let rate = |rs: &[f64]| {
+            rs.iter().filter(|r| **r >= 1.0 - 1e-9).count() as f64 / rs.len().max(1) as f64
+        };
+        let mean = |rs: &[f64]| rs.iter().sum::<f64>() / rs.len().max(1) as f64;
+        if let Some(row) = rows.last_mut() {
+            row.fresh = Some(rate(&fresh));
+        }
         let header = format!(
-            "// {name}: synthesized by `regusc curriculum` (task {} of {}), {:.2} s, {} programs evaluated.\n// measured on seeds {}: success {:.1}%, mean reward {:.3}\n",
+            "// {name}: synthesized by `regusc curriculum` (task {} of {}), {:.2} s, {} programs evaluated.\n// measured on seeds {}: success {:.1}%, mean reward {:.3}\n// measured on seeds {}..{}: success {:.1}%, mean reward {:.3}\n",
             rows.len(),
             c.tasks.len(),
             r.elapsed.as_secs_f64(),
             r.counters.programs,
             c.eval_seeds,
-            rewards.iter().filter(|r| **r >= 1.0 - 1e-9).count() as f64 / n * 100.0,
-            rewards.iter().sum::<f64>() / n,
+            rate(&rewards) * 100.0,
+            mean(&rewards),
+            FRESH_SEEDS.start,
+            FRESH_SEEDS.end,
+            rate(&fresh) * 100.0,
+            mean(&fresh),
         );
         if let Err(e) = std::fs::write(&program_path, format!("{header}{source}")) {
             print_plain(
@@ -753,6 +792,8 @@ where
             let v = json!({
                 "env": c.env,
                 "curriculum": !a.no_curriculum,
+                "seed": a.seed,
+                "fresh_seeds": format!("{}..{}", FRESH_SEEDS.start, FRESH_SEEDS.end),
                 "seconds": total,
                 "tasks": rows.iter().map(|r| json!({
                     "task": r.task,
@@ -762,27 +803,33 @@ where
                     "programs_evaluated": r.programs,
                     "environment_steps": r.env_steps,
                     "success_rate": r.success,
+                    "fresh_success_rate": r.fresh,
+                    "search_seeds": r.search_seeds,
                 })).collect::<Vec<_>>(),
             });
             outln!("{v}");
         }
         Format::Human => {
             outln!(
-                "| task | status | seconds | rollouts | programs | env steps | success on {} |",
-                c.eval_seeds
+                "| task | status | seconds | rollouts | programs | env steps | success on {} | on {}..{} |",
+                c.eval_seeds,
+                FRESH_SEEDS.start,
+                FRESH_SEEDS.end
             );
-            outln!("|---|---|---:|---:|---:|---:|---:|");
+            outln!("|---|---|---:|---:|---:|---:|---:|---:|");
+            let pct =
+                |s: Option<f64>| s.map_or("–".to_string(), |s| format!("{:.1}%", s * 100.0));
             for r in &rows {
                 outln!(
-                    "| {} | {} | {:.2} | {} | {} | {} | {} |",
+                    "| {} | {} | {:.2} | {} | {} | {} | {} | {} |",
                     r.task,
                     r.status,
                     r.seconds,
                     r.rollouts,
                     r.programs,
                     r.env_steps,
-                    r.success
-                        .map_or("–".to_string(), |s| format!("{:.1}%", s * 100.0))
+                    pct(r.success),
+                    pct(r.fresh)
                 );
             }
             outln!("\n{} task(s), {total:.1} s in all", rows.len());

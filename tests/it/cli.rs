@@ -338,6 +338,65 @@ fn library_modules_from_lib_folders() {
     assert!(stderr(&o).contains("E0105"), "{}", stderr(&o));
 }
 
+/// `regusc curriculum --seed N` shifts every task's search seed by N, and measures each written
+/// program on fresh seeds too (none of them a search, check or evaluation seed), in its header
+/// and its row.
+#[test]
+fn a_curriculum_with_a_shifted_seed_searches_other_seeds_and_measures_fresh_ones() {
+    let out = scratch("curriculum-seed");
+    let run = |shift: &str| -> serde_json::Value {
+        let o = regusc(&[
+            "curriculum",
+            "programs/ant/curriculum.json",
+            "--out",
+            out.to_str().expect("path"),
+            "--fresh",
+            "--seed",
+            shift,
+            "--format",
+            "json",
+        ]);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+        json(&o)
+    };
+    let seeds = |v: &serde_json::Value| -> Vec<u64> {
+        v["tasks"][0]["search_seeds"]
+            .as_array()
+            .expect("seeds")
+            .iter()
+            .map(|s| s.as_u64().expect("seed"))
+            .collect()
+    };
+    let base = run("0");
+    let shifted = run("3");
+    assert_eq!(shifted["seed"], 3);
+    assert_eq!(shifted["fresh_seeds"], "100000..101000");
+    let (a, b) = (seeds(&base), seeds(&shifted));
+    assert_eq!(a.len(), b.len());
+    assert!(a.iter().zip(&b).all(|(x, y)| y == &(x + 3)), "{a:?} {b:?}");
+    for t in shifted["tasks"].as_array().expect("tasks") {
+        assert_eq!(t["status"], "solved", "{t}");
+        let rate = t["fresh_success_rate"].as_f64().expect("fresh rate");
+        let name = t["task"].as_str().expect("task");
+        let written = std::fs::read_to_string(out.join(format!("{name}.regus"))).expect("written");
+        let line = format!(
+            "// measured on seeds 100000..101000: success {:.1}%",
+            rate * 100.0
+        );
+        assert!(written.contains(&line), "{written}");
+    }
+    // Bad shifts are usage errors.
+    let o = regusc(&[
+        "curriculum",
+        "programs/ant/curriculum.json",
+        "--out",
+        "x",
+        "--seed",
+        "-1",
+    ]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+}
+
 /// A curriculum's program and its `lib/` modules, which import each other as `lib.x`, check and
 /// run as they are: every module's imports are searched from the main file's folder, and a module
 /// of a folder `lib/` checked on its own finds its siblings.
