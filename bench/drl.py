@@ -58,6 +58,27 @@ def ppo_success(model, env_id: str, episodes: int) -> tuple[float, float]:
     return wins / episodes, float(np.mean(returns))
 
 
+def write(a: argparse.Namespace, rows: list) -> None:
+    """The table of `rows` to `a.out`."""
+    lines = [
+        "# ReGuS against PPO (`python bench/drl.py`)",
+        "",
+        f"PPO (Stable-Baselines3, `MlpPolicy`, seed {a.seed}) trains for the environment steps "
+        f"`regusc synth` used, at most {a.cap:,}; both are measured on the held-out seeds "
+        f"{HELD_OUT}..{HELD_OUT + a.episodes}. A budget marked * is capped.",
+        "",
+        "| domain | task | regusc steps | regusc s | regusc success | PPO steps | PPO s | "
+        "PPO success | PPO mean return |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for env, task, steps, wall, rate, budget, capped, pwall, prate, pret in rows:
+        lines.append(
+            f"| {env} | {task} | {steps:,} | {wall:.1f} | {rate:.1%} | {budget:,}{'*' if capped else ''}"
+            f" | {pwall:.1f} | {prate:.1%} | {pret:.3f} |"
+        )
+    a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--tasks", nargs="*", help="ENV:TASK pairs (default: every task)")
@@ -69,6 +90,10 @@ def main() -> None:
     a = ap.parse_args()
 
     from stable_baselines3 import PPO  # imported late: `--help` works without it
+
+    import torch  # PPO's network: one thread, as the rest of the comparison runs
+
+    torch.set_num_threads(1)
 
     rows = []
     for env, task in tasks_of(a.tasks):
@@ -88,24 +113,8 @@ def main() -> None:
         )
         print(f"{env}/{task}: regusc {ev.success_rate:.1%} in {r.wall_seconds:.1f} s, "
               f"PPO {ppo_rate:.1%} in {ppo_wall:.1f} s ({budget} steps)", flush=True)
-
-    lines = [
-        "# ReGuS against PPO (`python bench/drl.py`)",
-        "",
-        f"PPO (Stable-Baselines3, `MlpPolicy`, seed {a.seed}) trains for the environment steps "
-        f"`regusc synth` used, at most {a.cap:,}; both are measured on the held-out seeds "
-        f"{HELD_OUT}..{HELD_OUT + a.episodes}. A budget marked * is capped.",
-        "",
-        "| domain | task | regusc steps | regusc s | regusc success | PPO steps | PPO s | "
-        "PPO success | PPO mean return |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|",
-    ]
-    for env, task, steps, wall, rate, budget, capped, pwall, prate, pret in rows:
-        lines.append(
-            f"| {env} | {task} | {steps:,} | {wall:.1f} | {rate:.1%} | {budget:,}{'*' if capped else ''}"
-            f" | {pwall:.1f} | {prate:.1%} | {pret:.3f} |"
-        )
-    a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
+        # The table so far, after every task: a long run that is stopped keeps its rows.
+        write(a, rows)
     print(f"wrote {a.out}")
 
 

@@ -131,6 +131,14 @@ class _Holdout(_Validation):
     # The held-out worlds larger than the default (Karel's scalable tasks), else None.
     larger: _Validation | None
 
+class _Selection(TypedDict):
+    seeds: range
+    counted: int
+    candidates: int
+    rank: int
+    mean_reward: float
+    first_mean_reward: float
+
 class _CurvePoint(TypedDict):
     round: int
     rollouts: int
@@ -159,6 +167,8 @@ class SynthResult:
     def check_seeds(self) -> list[int]: ...
     @property
     def search_reward(self) -> float: ...
+    @property
+    def selection(self) -> _Selection | None: ...
     @property
     def holdout(self) -> _Holdout | None: ...
     @property

@@ -87,11 +87,15 @@ def _connect() -> None:
         ray.init()
 
 
-def synth_grid(jobs: Sequence[SynthJob]) -> list[dict[str, Any]]:
+def synth_grid(jobs: Sequence[SynthJob], *, cpus_per_job: int = 1) -> list[dict[str, Any]]:
     """Run every job as a Ray task; the results come in the order of ``jobs``.
 
-    Check the arguments first (unknown domains, tasks and options are a ``ValueError`` or a
-    ``TypeError`` here, before anything is sent)."""
+    Each task reserves ``cpus_per_job`` of the cluster's CPUs, and a job that does not name its
+    ``threads`` searches with that many (so that a search timed against a budget gets the cores
+    it would have alone). Check the arguments first (unknown domains, tasks and options are a
+    ``ValueError`` or a ``TypeError`` here, before anything is sent)."""
+    if cpus_per_job < 1:
+        raise ValueError("cpus_per_job must be at least 1")
     for job in jobs:
         if job.task not in regusc.tasks(job.env):
             raise ValueError(
@@ -99,7 +103,14 @@ def synth_grid(jobs: Sequence[SynthJob]) -> list[dict[str, Any]]:
                 + ", ".join(regusc.tasks(job.env))
             )
     _connect()
-    return ray.get([_synth.remote(job) for job in jobs])
+    remote = _synth.options(num_cpus=cpus_per_job)
+    sized = [
+        job
+        if "threads" in job.options
+        else SynthJob(job.env, job.task, job.seed, job.strategy, {**job.options, "threads": cpus_per_job})
+        for job in jobs
+    ]
+    return ray.get([remote.remote(job) for job in sized])
 
 
 def eval_split(

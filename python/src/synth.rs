@@ -47,6 +47,7 @@ const OPTIONS: &[&str] = &[
     "enough",
     "select",
     "elite",
+    "screen",
     "horizons",
     "strategy",
     "sketch",
@@ -141,6 +142,27 @@ impl SynthResult {
         }
         Ok(Some(d))
     }
+    /// Maximizing searches (highway): how the result was chosen among the search's best complete
+    /// programs (`seeds` a `range`, `counted`, `candidates`, `rank` on the search seeds, the
+    /// chosen one's `mean_reward` there and the `first_mean_reward` of the best on the search
+    /// seeds), or `None` when there was no selection.
+    #[getter]
+    fn selection<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(s) = &self.r.selection else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item(
+            "seeds",
+            PyRange::new(py, s.seeds.start as isize, s.seeds.end as isize)?,
+        )?;
+        d.set_item("counted", s.counted)?;
+        d.set_item("candidates", s.candidates)?;
+        d.set_item("rank", s.rank)?;
+        d.set_item("mean_reward", s.mean_reward)?;
+        d.set_item("first_mean_reward", s.first_mean_reward)?;
+        Ok(Some(d))
+    }
     /// The held-out success rate, or `None` when no program was validated.
     #[getter]
     fn success_rate(&self) -> Option<f64> {
@@ -206,6 +228,7 @@ impl SynthResult {
         d.set_item("search_seeds", &self.r.search_seeds)?;
         d.set_item("check_seeds", &self.r.check_seeds)?;
         d.set_item("search_reward", self.r.search_reward)?;
+        d.set_item("selection", self.selection(py)?)?;
         d.set_item("holdout", self.holdout(py)?)?;
         d.set_item("wall_seconds", self.wall_seconds())?;
         d.set_item("programs_evaluated", self.r.counters.programs)?;
@@ -340,6 +363,7 @@ fn apply(
             "branch_loops" => p.branch_shape = Shape::looping(get(&key, &v, b)?),
             "select" => cfg.select = get(&key, &v, n)?,
             "elite" => p.elite = get(&key, &v, n)?,
+            "screen" => p.screen = get(&key, &v, n)?,
             "horizons" => {
                 let h: Vec<u64> = get(&key, &v, "a list of positive ints")?;
                 if h.contains(&0) {

@@ -50,6 +50,15 @@ def test_synth_grid_equals_the_local_runs():
 def test_synth_grid_checks_before_sending():
     with pytest.raises(ValueError, match="unknown task"):
         rd.synth_grid(rd.grid([("karel", "nope")]))
+    with pytest.raises(ValueError, match="cpus_per_job"):
+        rd.synth_grid(rd.grid([("karel", "maze")]), cpus_per_job=0)
+
+
+def test_jobs_of_two_cpus_give_the_same_results():
+    # A search's result does not depend on its thread count, only its time does.
+    jobs = rd.grid([("karel", "topOff"), ("karel", "fourCorners")], holdout=100)
+    wide = rd.synth_grid(jobs, cpus_per_job=2)
+    assert [without_times(r) for r in wide] == [without_times(j.run()) for j in jobs]
 
 
 def test_eval_split_equals_one_eval(programs):

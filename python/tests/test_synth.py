@@ -135,6 +135,14 @@ def test_selection_and_horizon_options():
     assert chosen.programs_evaluated == artifact.programs_evaluated
     assert "selection seeds 200000..200200" in chosen.source
     assert "selection seeds" not in artifact.source
+    sel = chosen.selection
+    assert sel is not None and artifact.selection is None
+    assert sel["seeds"] == range(200_000, 200_200) and sel["counted"] == 200
+    assert 1 <= sel["candidates"] <= 32 and 0 <= sel["rank"] < sel["candidates"]
+    # The chosen program is the best of the candidates on the selection seeds.
+    assert sel["mean_reward"] >= sel["first_mean_reward"]
+    assert f"{sel['mean_reward']:.3f}" in chosen.source
+    assert chosen.to_dict()["selection"]["rank"] == sel["rank"]
     staged = regusc.synth(**base, horizons=[10, 20], elite=4, branch_before_ifs=True)
     assert staged.programs_evaluated > 0
     with pytest.raises(ValueError):
