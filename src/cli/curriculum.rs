@@ -108,6 +108,13 @@ struct Step {
     /// `has_key` out of LockedRoom's).
     #[serde(default)]
     unobserved: Vec<String>,
+    /// Actions whose inferred conditions stay `true`, never a breakpoint (Fetch's `idle()`, as
+    /// the artifact gives every `idle` all-DNC states). Default: those the domain's own
+    /// vocabulary for the task leaves unconditioned.
+    unconditioned: Option<Vec<String>>,
+    /// The success on the evaluation seeds at which a solution is accepted (default: the
+    /// domain's `--enough` for the task, else 1: every seed). Fetch's slip can fail any program.
+    enough: Option<f64>,
     /// Candidates with more skill calls are not queued (default 20, the artifact's).
     max_actions: Option<usize>,
     /// Conditionals on demand may also go before the `if`s that precede the call (the
@@ -255,6 +262,11 @@ where
         D::task_from_name(&step.task).ok_or("unknown task")?;
         let mut vocab = full.restrict(&step.predicates, &step.actions)?;
         vocab.leave_out(&step.unobserved)?;
+        let task = D::task_from_name(&step.task).ok_or("unknown task")?;
+        unconditioned(&mut vocab, step, D::synth_config(task).vocabulary)?;
+        if step.enough.is_some_and(|e| !(0.0..=1.0).contains(&e)) {
+            return Err("bad enough".to_string());
+        }
         for also in &step.also {
             D::task_from_name(&also.task).ok_or("unknown task")?;
             super::run::parse_seeds(&also.seeds).ok_or("bad seeds")?;
@@ -278,6 +290,33 @@ where
         }
     }
     Ok(c.tasks.len())
+}
+
+/// Mark the step's unconditioned actions (its own list, or the domain's for the task); `Err`
+/// names one that is not among the step's actions.
+fn unconditioned(
+    vocab: &mut Vocabulary,
+    step: &Step,
+    domain: Option<synth::TaskVocabulary>,
+) -> Result<(), String> {
+    let names: Vec<String> = match &step.unconditioned {
+        Some(names) => names.clone(),
+        None => domain
+            .map(|v| v.unconditioned.iter().map(|s| s.to_string()).collect())
+            .unwrap_or_default(),
+    };
+    for name in &names {
+        let Some(a) = vocab.actions.iter_mut().find(|a| a.text == *name) else {
+            if step.unconditioned.is_some() {
+                return Err(format!(
+                    "`unconditioned` names `{name}`, not one of the actions"
+                ));
+            }
+            continue;
+        };
+        a.unconditioned = true;
+    }
+    Ok(())
 }
 
 fn bad(ctx: &Ctx, msg: String, hint: &str) -> u8 {
@@ -392,6 +431,20 @@ where
                 ctx,
                 format!("{name}: {e}"),
                 "`unobserved` names some of the task's `predicates`",
+            );
+        }
+        if let Err(e) = unconditioned(&mut vocab, step, D::synth_config(task).vocabulary) {
+            return bad(
+                ctx,
+                format!("{name}: {e}"),
+                "`unconditioned` names some of the task's `actions`",
+            );
+        }
+        if step.enough.is_some_and(|e| !(0.0..=1.0).contains(&e)) {
+            return bad(
+                ctx,
+                format!("{name}: bad enough"),
+                "`enough` is a success rate between 0 and 1",
             );
         }
         let mut imports = Vec::new();
@@ -511,6 +564,12 @@ where
         if let Some(n) = step.rounds {
             cfg.rounds = n;
         }
+        if let Some(e) = step.enough {
+            cfg.enough = Some(e);
+        }
+        // The success at which a solution is accepted: every seed, unless the domain or the step
+        // says less (the rounds of validation end there too).
+        let accept_at = cfg.enough.unwrap_or(1.0);
         if let Some(n) = step.max_actions {
             cfg.params.max_actions = n;
         }
@@ -658,7 +717,7 @@ where
             }
         }
         let success = r.validation.as_ref().map(|v| v.success_rate);
-        let solved = r.source.is_some() && success == Some(1.0);
+        let solved = r.source.is_some() && success.is_some_and(|s| s >= accept_at - 1e-12);
         rows.push(Row {
             task: name.to_string(),
             status: if solved {
@@ -811,6 +870,7 @@ mod tests {
         for c in [
             "programs/minigrid/curriculum.json",
             "programs/ant/curriculum.json",
+            "programs/fetch/curriculum.json",
         ] {
             let text = std::fs::read_to_string(root.join(c)).unwrap();
             assert!(

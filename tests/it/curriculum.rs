@@ -156,6 +156,14 @@ fn bad_descriptions_are_refused() {
             r#"{ "env": "minigrid", "tasks": [ { "task": "crossing", "predicates": [], "actions": [] } ] }"#,
             "unknown task",
         ),
+        (
+            r#"{ "env": "fetch", "tasks": [ { "task": "hook", "predicates": [], "actions": ["align()"], "unconditioned": ["idle()"] } ] }"#,
+            "an unconditioned action the task does not have",
+        ),
+        (
+            r#"{ "env": "fetch", "tasks": [ { "task": "hook", "predicates": [], "actions": ["idle()"], "enough": 1.5 } ] }"#,
+            "a success rate above 1",
+        ),
     ] {
         let file = write(&d, "c.json", text);
         let o = regusc(&["curriculum", &file, "--out", &out]);
@@ -280,4 +288,88 @@ fn search_logs_are_written_per_task() {
         "{first}"
     );
     assert!(text.lines().count() > 10);
+}
+
+/// The Fetch curriculum as `regusc curriculum programs/fetch/curriculum.json --out programs/fetch`
+/// wrote it: the library module is exactly pick-and-place's program lifted over `o: graspable`
+/// (the lift, on the committed program), and the hook program imports it and calls it on the
+/// hook, checked by the type checker (the `uses` wiring). Nothing is synthesized here.
+#[test]
+fn the_fetch_hook_calls_the_lifted_pick_and_place() {
+    let root = crate::support::root();
+    let read = |p: &str| std::fs::read_to_string(root.join(p)).expect(p);
+    let c = read("programs/fetch/curriculum.json");
+    let v: serde_json::Value = serde_json::from_str(&c).expect("JSON");
+    let lift = &v["tasks"][0]["lift"];
+    assert_eq!(v["tasks"][0]["task"], "pickAndPlace");
+    assert_eq!(v["tasks"][1]["task"], "hook");
+    assert_eq!(v["tasks"][1]["uses"][0], "pickUp(hook)");
+    // The program without its header comments, as the curriculum lifted it.
+    let program = read("programs/fetch/pickAndPlace.regus");
+    let body: String = program
+        .lines()
+        .skip_while(|l| l.starts_with("//"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let how = regusc::synth::lift::Lift {
+        name: lift["name"].as_str().expect("name"),
+        object: lift["object"].as_str().expect("object"),
+        param: "o",
+        ty: lift["type"].as_str().expect("type"),
+        until: None,
+    };
+    let lifted = regusc::synth::lift::lift(&body, &how).expect("lifts");
+    let module = read("programs/fetch/lib/pickUp.regus");
+    let module_body: String = module
+        .lines()
+        .skip_while(|l| l.starts_with("//"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_eq!(
+        module_body, lifted,
+        "lib/pickUp.regus is the lifted program"
+    );
+    assert!(lifted.contains("def pickUp(o: graspable) {"), "{lifted}");
+    assert!(lifted.contains("while (not atGoal(o)) {"), "{lifted}");
+    assert!(!lifted.contains("block"), "{lifted}");
+    // The hook program calls it on the hook, and it checks (its import found beside it).
+    let hook = read("programs/fetch/hook.regus");
+    assert!(hook.contains("import lib.pickUp;"), "{hook}");
+    assert!(hook.contains("pickUp(hook);"), "{hook}");
+    let mut s = regusc::session::Session::with_env("fetch");
+    let id = s
+        .add_path(&root.join("programs/fetch/hook.regus"))
+        .expect("readable");
+    let compiled = s.compile(id);
+    assert!(
+        compiled.program.is_some(),
+        "{}",
+        crate::support::render(&s, &compiled.diagnostics)
+    );
+    // Without the library module the hook program does not check.
+    let d = scratch("fetch-no-lib");
+    let alone = write(&d, "hook.regus", &hook);
+    let o = regusc(&["check", &alone, "--env", "fetch"]);
+    assert_ne!(o.status.code(), Some(0));
+    // With it, it runs: the hook is picked up and the block swept to the goal on seed 0.
+    let o = regusc(&[
+        "run",
+        &root.join("programs/fetch/hook.regus").display().to_string(),
+        "--env",
+        "fetch",
+        "--task",
+        "hook",
+        "--seed",
+        "0",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let out: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(out["terminated_by"], "goal", "{out}");
 }
