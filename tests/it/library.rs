@@ -282,3 +282,41 @@ fn every_fetch_program_on_300_seeds_of_its_tasks() {
     }
     insta::assert_snapshot!(table);
 }
+
+/// The Fetch curriculum's programs (`regusc curriculum programs/fetch/curriculum.json --out
+/// programs/fetch`): pick-and-place, and the hook calling `lib/pickUp.regus` (pick-and-place's
+/// program lifted over `o: graspable`) on the hook, each on seeds 0..50 of its two tasks (few, for
+/// a debug build; the headers also state the curriculum's 1000 evaluation seeds, and
+/// `bench/fetch.md` the figures on seeds 0..1000).
+#[test]
+fn every_fetch_curriculum_program_on_50_seeds_of_its_tasks() {
+    use regusc::domains::fetch::{Fetch, Task};
+    let files = programs("programs/fetch");
+    let names: Vec<String> = files.iter().map(|f| file_name(f)).collect();
+    assert_eq!(names, ["hook.regus", "pickAndPlace.regus"]);
+    let mut table = String::from(
+        "program                          task                 mean     std      success  terminated by\n",
+    );
+    for f in &files {
+        let src = std::fs::read_to_string(f).expect("utf-8");
+        let tasks = if file_name(f).starts_with("hook") {
+            [Task::Hook, Task::HookBumps]
+        } else {
+            [Task::PickAndPlace, Task::PickAndPlaceNoSlip]
+        };
+        for task in tasks {
+            let row = evaluate(f, "fetch", 0..50, || Fetch::new(task));
+            assert_claim(&src, &row, &format!("seeds 0..50 of {}", task.name()));
+            table.push_str(&format!(
+                "{:<32} {:<20} {:>7.4}  {:>7.4}  {:>6.1}%  {}\n",
+                row.name,
+                task.name(),
+                row.mean,
+                row.std,
+                row.success * 100.0,
+                row.terminations
+            ));
+        }
+    }
+    insta::assert_snapshot!(table);
+}
