@@ -17,25 +17,13 @@ fn main() {
     for kv in args.iter().skip(2) {
         let (k, v) = kv.split_once('=').expect("key=value");
         let v: f64 = v.parse().expect("a number");
-        let deg = v.to_radians();
-        match k {
-            "freq" => g.freq = v,
-            "hip" => g.hip_amp = deg,
-            "mid" => g.ankle_mid = deg,
-            "ankle" => g.ankle_amp = deg,
-            "kp" => g.kp = v,
-            "kd" => g.kd = v,
-            "lat" => g.lateral_gain = v,
-            "latmax" => g.lateral_max = v,
-            "yaw" => g.yaw_gain = v,
-            "yawto" => g.yaw_target = deg,
-            "iter" => g.iterations = v as usize,
-            "max" => g.max_torque = v,
-            "mb" => g.multibody = v != 0.0,
-            _ => panic!("unknown key {k}"),
-        }
+        assert!(g.set(k, v), "unknown key {k}");
     }
     println!("{g:?}");
+    if let Some(every) = std::env::var("TURNS").ok().and_then(|v| v.parse().ok()) {
+        turns(g, episodes, moves, every);
+        return;
+    }
     let trace = std::env::var_os("TRACE").is_some();
     println!("| direction | m/move | sd | max |lateral| (m) | mean |lateral| | min up·z | flips | steps/s |");
     println!("|---|---:|---:|---:|---:|---:|---:|---:|");
@@ -99,4 +87,39 @@ fn main() {
             yaw_sum / yaw_n
         );
     }
+}
+
+/// Walks with a heading turned left or right every `every` moves (the turns from a seeded
+/// stream), as a maze program does: the mean advance per move along the heading of the moment
+/// and the flips.
+fn turns(g: Gait, episodes: u64, moves: u64, every: u64) {
+    let (mut adv, mut n, mut flips, mut up_min) = (0.0, 0.0, 0, 1.0f64);
+    for seed in 0..episodes {
+        let mut q = Quadruped::new(0.0, 0.0, &[], seed, 1.0, g);
+        let mut h = Heading::ALL[seed as usize % 4];
+        let mut bits = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        for m in 0..moves {
+            if m > 0 && m % every == 0 {
+                bits ^= bits << 13;
+                bits ^= bits >> 7;
+                bits ^= bits << 17;
+                h = if bits & 1 == 0 { h.left() } else { h.right() };
+            }
+            let (x0, y0) = q.position();
+            q.step(h);
+            let (x, y) = q.position();
+            let (hx, hy) = h.unit();
+            adv += hx * (x - x0) + hy * (y - y0);
+            n += 1.0;
+            up_min = up_min.min(q.up_z());
+            if q.flipped() {
+                flips += 1;
+                break;
+            }
+        }
+    }
+    println!(
+        "turns every {every} moves: {:.4} m per move along the heading, {flips} flips in {episodes} episodes, min up·z {up_min:.3}",
+        adv / n
+    );
 }

@@ -18,14 +18,19 @@
 //!   the artifact's frame skip), so a control step lasts as long as the planar robot's.
 //! - **The gaits** replace the artifact's four learned direction primitives (whose weights it does
 //!   not ship): a trot from a central pattern generator, diagonal legs in phase, the two pairs in
-//!   anti-phase. A leg's hip swings by `HIP_AMP · c_i · cos ψ` and its ankle by
-//!   `ANKLE_MID + ANKLE_AMP · sin ψ` (the foot is down while `sin ψ > 0`, when the hip sweeps the
-//!   foot backwards). `c_i` is the leg's swing tangent (`z × leg`) projected on the walking
+//!   anti-phase, at 5.5 Hz. A leg's hip's target swings by `hip_amp · c_i · cos ψ` and its
+//!   ankle's by `ankle_mid + ankle_amp · sin(ψ + ankle_lead)`; with the lead of −90° the ankle's
+//!   target is a quarter cycle behind the 1.75 Hz trot's (whose foot was down while `sin ψ > 0`,
+//!   when the hip sweeps the foot backwards), which presumably makes up for the motors' lag at
+//!   this frequency: it was found by measuring, not derived (`bench/ant.md`). `c_i` is the
+//!   leg's swing tangent (`z × leg`) projected on the walking
 //!   direction *in the torso's frame*, so the gait walks in world directions whatever the torso's
 //!   yaw, plus a common term that turns the torso back to yaw 0. The walking direction itself is the
 //!   heading's world unit vector bent back towards the line of travel (the torso's lateral
 //!   coordinate when the heading was last changed) by `LATERAL_GAIN` per metre of offset, so the
-//!   drift stays bounded. The gait's phase runs on between moves; a turn only changes the direction.
+//!   drift stays bounded; for the first `line_settle` moves after a turn the line follows the
+//!   torso, so the old heading's momentum is not walked back. The gait's phase runs on between
+//!   moves; a turn only changes the direction.
 //! - **A flip** (the torso's up axis has z below [`FLIP_UP_Z`], or the state is not finite) ends
 //!   the run as a failure.
 //!
@@ -89,16 +94,26 @@ pub struct Gait {
     pub max_torque: f64,
     /// Multibody (reduced-coordinate) joints instead of impulse joints.
     pub multibody: bool,
+    /// The ankle's phase lead over the hip's swing [rad] (0: the foot is lowest mid-stance).
+    pub ankle_lead: f64,
+    /// The second diagonal pair's phase behind the first [rad] (π: a trot).
+    pub pair_offset: f64,
+    /// Moves after a turn during which the walking direction blends from the old heading into
+    /// the new one (0: it switches at once).
+    pub turn_blend: u32,
+    /// Moves after a turn during which the line of travel follows the torso (the sideways
+    /// momentum of the old heading is not walked back).
+    pub line_settle: u32,
 }
 
 impl Gait {
     pub const DEFAULT: Gait = Gait {
-        freq: 1.75,
+        freq: 5.5,
         hip_amp: 30.0 * PI / 180.0,
         ankle_mid: 55.0 * PI / 180.0,
         ankle_amp: 15.0 * PI / 180.0,
         kp: 300.0,
-        kd: 3.0,
+        kd: 10.0,
         lateral_gain: 2.0,
         lateral_max: 0.7,
         yaw_gain: 3.0,
@@ -106,7 +121,38 @@ impl Gait {
         iterations: 4,
         max_torque: GEAR as f64,
         multibody: false,
+        ankle_lead: -90.0 * PI / 180.0,
+        pair_offset: PI,
+        turn_blend: 0,
+        line_settle: 10,
     };
+
+    /// Sets the field named `key` (as `examples/ant_gait.rs` names them; angles in degrees) to
+    /// `v`; false for an unknown key.
+    pub fn set(&mut self, key: &str, v: f64) -> bool {
+        let deg = v.to_radians();
+        match key {
+            "freq" => self.freq = v,
+            "hip" => self.hip_amp = deg,
+            "mid" => self.ankle_mid = deg,
+            "ankle" => self.ankle_amp = deg,
+            "kp" => self.kp = v,
+            "kd" => self.kd = v,
+            "lat" => self.lateral_gain = v,
+            "latmax" => self.lateral_max = v,
+            "yaw" => self.yaw_gain = v,
+            "yawto" => self.yaw_target = deg,
+            "iter" => self.iterations = v as usize,
+            "max" => self.max_torque = v,
+            "mb" => self.multibody = v != 0.0,
+            "lead" => self.ankle_lead = deg,
+            "pair" => self.pair_offset = deg,
+            "blend" => self.turn_blend = v as u32,
+            "settle" => self.line_settle = v as u32,
+            _ => return false,
+        }
+        true
+    }
 }
 
 /// The four legs' directions in the torso's frame (front left, front right, back left, back
@@ -138,6 +184,9 @@ pub struct Quadruped {
     /// The heading of the last move and the line of travel's lateral coordinate.
     heading: Option<Heading>,
     line: f64,
+    /// The heading before the last turn and the moves since it.
+    previous: Option<Heading>,
+    since_turn: u32,
     /// Physics steps taken.
     steps: u64,
     flipped: bool,
@@ -345,6 +394,8 @@ impl Quadruped {
             phase,
             heading: None,
             line: 0.0,
+            previous: None,
+            since_turn: 0,
             steps: 0,
             flipped: false,
         };
@@ -430,13 +481,26 @@ impl Quadruped {
         // The lateral coordinate: along the heading's left normal.
         let lateral = -hy * x + hx * y;
         if self.heading != Some(h) {
+            self.previous = self.heading;
             self.heading = Some(h);
             self.line = lateral;
+            self.since_turn = 0;
         }
         let g = self.gait;
+        if self.since_turn < g.line_settle {
+            self.line = lateral;
+        }
         let bend = (-(lateral - self.line) * g.lateral_gain).clamp(-g.lateral_max, g.lateral_max);
         // The walking direction in the world, then in the torso's frame.
-        let (ux, uy) = (hx - hy * bend, hy + hx * bend);
+        let (mut ux, mut uy) = (hx - hy * bend, hy + hx * bend);
+        if let Some(p) = self.previous.filter(|_| self.since_turn < g.turn_blend) {
+            // The old heading's share falls linearly over the blend.
+            let w = 1.0 - f64::from(self.since_turn + 1) / f64::from(g.turn_blend + 1);
+            let (px, py) = p.unit();
+            ux += w * px;
+            uy += w * py;
+        }
+        self.since_turn = self.since_turn.saturating_add(1);
         let n = (ux * ux + uy * uy).sqrt();
         let yaw = self.yaw();
         let (c, s) = (yaw.cos(), yaw.sin());
@@ -453,9 +517,9 @@ impl Quadruped {
         }
         for _ in 0..FRAME_SKIP {
             for (k, sh) in share.iter().enumerate() {
-                let psi = self.phase + if k % 2 == 0 { 0.0 } else { PI };
+                let psi = self.phase + if k % 2 == 0 { 0.0 } else { g.pair_offset };
                 let hip = g.hip_amp * sh * psi.cos();
-                let ankle = g.ankle_mid + g.ankle_amp * psi.sin();
+                let ankle = g.ankle_mid + g.ankle_amp * (psi + g.ankle_lead).sin();
                 let targets = [hip, ankle];
                 for (j, t) in targets.into_iter().enumerate() {
                     let data = match self.joints[k][j] {

@@ -443,12 +443,60 @@ fn the_quadruped_walks_the_four_directions() {
         let (dx, dy) = (q.position().0 - x0, q.position().1 - y0);
         let along = hx * dx + hy * dy;
         let side = (-hy * dx + hx * dy).abs();
-        // About 0.024 m per move (`bench/ant.md`).
+        // About 0.08 m per move (`bench/ant.md`).
         assert!(along > 1.5, "{h:?}: {along} m along");
         assert!(side < 0.6, "{h:?}: {side} m sideways");
         assert!(!q.flipped());
         assert_eq!(q.physics_steps(), 120 * 5);
     }
+}
+
+/// The gaits' speed: over 200 moves from a standstill every direction advances more than 0.06 m
+/// per move (about 0.08 measured, `bench/ant.md`). The 1.75 Hz trot it replaced walked 0.023 m
+/// per move and fails this; a gait that regresses towards it fails too.
+#[test]
+fn the_quadruped_gaits_walk_fast() {
+    use super::quadruped::{Gait, Quadruped};
+    for h in Heading::ALL {
+        let mut q = Quadruped::new(0.0, 0.0, &[], 5, 1.0, Gait::DEFAULT);
+        let (x0, y0) = q.position();
+        for _ in 0..200 {
+            q.step(h);
+        }
+        let (hx, hy) = h.unit();
+        let (dx, dy) = (q.position().0 - x0, q.position().1 - y0);
+        let per_move = (hx * dx + hy * dy) / 200.0;
+        assert!(per_move > 0.06, "{h:?}: {per_move} m per move");
+        assert!((-hy * dx + hx * dy).abs() < 1.0, "{h:?}: drift");
+        assert!(!q.flipped());
+    }
+}
+
+/// Turning as a maze program does (left or right every 30 moves), the robot stays upright and
+/// keeps advancing along the heading of the moment by more than 0.045 m per move (about 0.06
+/// measured; the 1.75 Hz trot managed about 0.02).
+#[test]
+fn the_quadruped_turns_without_flipping() {
+    use super::quadruped::{Gait, Quadruped};
+    let mut q = Quadruped::new(0.0, 0.0, &[], 2, 1.0, Gait::DEFAULT);
+    let mut h = Heading::ALL[0];
+    let mut advance = 0.0;
+    for m in 0..240 {
+        if m > 0 && m % 30 == 0 {
+            h = if (m / 30) % 3 == 0 {
+                h.right()
+            } else {
+                h.left()
+            };
+        }
+        let (x0, y0) = q.position();
+        q.step(h);
+        let (hx, hy) = h.unit();
+        advance += hx * (q.position().0 - x0) + hy * (q.position().1 - y0);
+        assert!(q.up_z() > 0.5, "move {m}: up·z {}", q.up_z());
+    }
+    let per_move = advance / 240.0;
+    assert!(per_move > 0.045, "{per_move} m per move along the heading");
 }
 
 /// A quadruped episode is a function of its seed, and a copy taken mid-episode goes on exactly
