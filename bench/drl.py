@@ -65,16 +65,17 @@ def write(a: argparse.Namespace, rows: list) -> None:
         "",
         f"PPO (Stable-Baselines3, `MlpPolicy`, seed {a.seed}) trains for the environment steps "
         f"`regusc synth` used, at most {a.cap:,}; both are measured on the held-out seeds "
-        f"{HELD_OUT}..{HELD_OUT + a.episodes}. A budget marked * is capped.",
+        f"{HELD_OUT}..{HELD_OUT + a.episodes}. A budget marked * is capped. PPO collects whole "
+        "rollouts of 2048 steps, so it runs at least that many. Wall times are on a shared machine.",
         "",
-        "| domain | task | regusc steps | regusc s | regusc success | PPO steps | PPO s | "
-        "PPO success | PPO mean return |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|",
+        "| domain | task | regusc steps | regusc s | regusc success | PPO budget | PPO steps run | "
+        "PPO s | PPO success | PPO mean return |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for env, task, steps, wall, rate, budget, capped, pwall, prate, pret in rows:
+    for env, task, steps, wall, rate, budget, capped, ran, pwall, prate, pret in rows:
         lines.append(
             f"| {env} | {task} | {steps:,} | {wall:.1f} | {rate:.1%} | {budget:,}{'*' if capped else ''}"
-            f" | {pwall:.1f} | {prate:.1%} | {pret:.3f} |"
+            f" | {ran:,} | {pwall:.1f} | {prate:.1%} | {pret:.3f} |"
         )
     a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
@@ -107,9 +108,10 @@ def main() -> None:
         model.learn(total_timesteps=max(budget, 1))
         ppo_wall = time.monotonic() - start
         ppo_rate, ppo_return = ppo_success(model, env_id, a.episodes)
+        # PPO collects whole rollouts (2048 steps each): what it used, at least the budget.
         rows.append(
             (env, task, r.environment_steps, r.wall_seconds, ev.success_rate, budget,
-             r.environment_steps > a.cap, ppo_wall, ppo_rate, ppo_return)
+             r.environment_steps > a.cap, model.num_timesteps, ppo_wall, ppo_rate, ppo_return)
         )
         print(f"{env}/{task}: regusc {ev.success_rate:.1%} in {r.wall_seconds:.1f} s, "
               f"PPO {ppo_rate:.1%} in {ppo_wall:.1f} s ({budget} steps)", flush=True)
