@@ -61,9 +61,20 @@ pub struct CurriculumArgs {
 }
 
 /// The seeds every accepted program is also measured on, apart from the evaluation seeds (which
-/// the search validates on, and whose failures join its search seeds): no search, check or
-/// evaluation seed is among them.
-pub const FRESH_SEEDS: std::ops::Range<u64> = 100_000..101_000;
+/// the search validates on, and whose failures join its search seeds): 100000..101000, or the
+/// first later block of 1000 (200000.., 300000.., ...) that the evaluation seeds leave alone. No
+/// search or check seed counts among them either.
+pub fn fresh_seeds(eval: &std::ops::Range<u64>) -> std::ops::Range<u64> {
+    const BLOCK: u64 = 100_000;
+    if !(BLOCK < eval.end && eval.start < BLOCK + 1000) {
+        return BLOCK..BLOCK + 1000;
+    }
+    // The first block that starts at or after the evaluation seeds' end.
+    match eval.end.div_ceil(BLOCK).checked_mul(BLOCK) {
+        Some(start) if start.checked_add(1000).is_some() => start..start + 1000,
+        _ => 0..0,
+    }
+}
 
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
@@ -201,7 +212,7 @@ struct Row {
     programs: u64,
     env_steps: u64,
     success: Option<f64>,
-    /// The written program's success on [`FRESH_SEEDS`].
+    /// The written program's success on the [`fresh_seeds`].
     fresh: Option<f64>,
     /// The search's seeds (none for a program read back).
     search_seeds: Vec<u64>,
@@ -350,6 +361,7 @@ where
             "write a half-open range such as `1..1000`",
         );
     };
+    let fresh_range = fresh_seeds(&eval);
     let out = a.out.clone();
     if let Err(e) = std::fs::create_dir_all(out.join("lib")) {
         print_plain(
@@ -426,7 +438,7 @@ where
                 env_steps: 0,
                 success: Some(ok as f64 / rewards.len().max(1) as f64),
                 fresh: {
-                    let f = validate(&source, FRESH_SEEDS);
+                    let f = validate(&source, fresh_range.clone());
                     let ok = f.iter().filter(|r| **r >= 1.0 - 1e-9).count();
                     Some(ok as f64 / f.len().max(1) as f64)
                 },
@@ -783,8 +795,9 @@ where
         // hold the header to this).
         let rewards = validate(source, eval.clone());
         // Leaving out any seed the search or its checks used (many checks reach this far).
-        let fresh: Vec<f64> = FRESH_SEEDS
-            .zip(validate(source, FRESH_SEEDS))
+        let fresh: Vec<f64> = fresh_range
+            .clone()
+            .zip(validate(source, fresh_range.clone()))
             .filter(|(s, _)| !r.search_seeds.contains(s) && !r.check_seeds.contains(s))
             .map(|(_, reward)| reward)
             .collect();
@@ -804,8 +817,8 @@ where
             c.eval_seeds,
             rate(&rewards) * 100.0,
             mean(&rewards),
-            FRESH_SEEDS.start,
-            FRESH_SEEDS.end,
+            fresh_range.start,
+            fresh_range.end,
             rate(&fresh) * 100.0,
             mean(&fresh),
         );
@@ -852,7 +865,7 @@ where
                 "env": c.env,
                 "curriculum": !a.no_curriculum,
                 "seed": a.seed,
-                "fresh_seeds": format!("{}..{}", FRESH_SEEDS.start, FRESH_SEEDS.end),
+                "fresh_seeds": format!("{}..{}", fresh_range.start, fresh_range.end),
                 "seconds": total,
                 "tasks": rows.iter().map(|r| json!({
                     "task": r.task,
@@ -872,8 +885,8 @@ where
             outln!(
                 "| task | status | seconds | rollouts | programs | env steps | success on {} | on {}..{} |",
                 c.eval_seeds,
-                FRESH_SEEDS.start,
-                FRESH_SEEDS.end
+                fresh_range.start,
+                fresh_range.end
             );
             outln!("|---|---|---:|---:|---:|---:|---:|---:|");
             let pct =
@@ -899,7 +912,7 @@ where
 
 #[cfg(test)]
 mod tests {
-    use super::{preflight, replay_seeds, REPLAY};
+    use super::{fresh_seeds, preflight, replay_seeds, REPLAY};
 
     #[test]
     fn replay_seeds_follow_the_evaluation_seeds_and_stop_at_the_last_seed() {
@@ -931,6 +944,11 @@ mod tests {
             r#"{"env": "karel", "tasks": [{"task": "nope", "predicates": [], "actions": []}]}"#;
         assert_eq!(preflight(bad_task), Err("unknown task".to_string()));
         let bad_seeds = r#"{"env": "karel", "eval_seeds": "9..1", "tasks": []}"#;
+        // The fresh seeds leave the evaluation seeds alone.
+        assert_eq!(fresh_seeds(&(1..1000)), 100_000..101_000);
+        assert_eq!(fresh_seeds(&(100_000..101_000)), 200_000..201_000);
+        assert_eq!(fresh_seeds(&(99_500..200_001)), 300_000..301_000);
+        assert_eq!(fresh_seeds(&(0..u64::MAX)), 0..0);
         assert_eq!(preflight(bad_seeds), Err("bad eval_seeds".to_string()));
     }
 }
