@@ -247,19 +247,14 @@ fn every_ant_program_on_200_seeds_of_every_maze() {
     insta::assert_snapshot!(table);
 }
 
-/// The Fetch programs (the artifact's pick-and-place, and its hook program calling its
-/// `pick_up_hook`), each on seeds 0..300 of its two tasks: with and without the slip, and without
-/// and with the bumps. Each header states these figures; `bench/fetch.md` sets them beside
-/// MuJoCo's.
-#[test]
-fn every_fetch_program_on_300_seeds_of_its_tasks() {
+/// The Fetch programs `files` on `seeds` of their two tasks (hook programs: hook and hookBumps;
+/// the others: pick-and-place with and without the slip), each header's claim checked, as a table.
+fn fetch_table(files: &[std::path::PathBuf], seeds: std::ops::Range<u64>) -> String {
     use regusc::domains::fetch::{Fetch, Task};
-    let files = programs("programs/fetch/artifact");
-    assert_eq!(files.len(), 2, "{files:?}");
     let mut table = String::from(
         "program                          task                 mean     std      success  terminated by\n",
     );
-    for f in &files {
+    for f in files {
         let src = std::fs::read_to_string(f).expect("utf-8");
         let tasks = if file_name(f).starts_with("hook") {
             [Task::Hook, Task::HookBumps]
@@ -267,8 +262,9 @@ fn every_fetch_program_on_300_seeds_of_its_tasks() {
             [Task::PickAndPlace, Task::PickAndPlaceNoSlip]
         };
         for task in tasks {
-            let row = evaluate(f, "fetch", 0..300, || Fetch::new(task));
-            assert_claim(&src, &row, &format!("seeds 0..300 of {}", task.name()));
+            let row = evaluate(f, "fetch", seeds.clone(), || Fetch::new(task));
+            let claim = format!("seeds {}..{} of {}", seeds.start, seeds.end, task.name());
+            assert_claim(&src, &row, &claim);
             table.push_str(&format!(
                 "{:<32} {:<20} {:>7.4}  {:>7.4}  {:>6.1}%  {}\n",
                 row.name,
@@ -280,7 +276,18 @@ fn every_fetch_program_on_300_seeds_of_its_tasks() {
             ));
         }
     }
-    insta::assert_snapshot!(table);
+    table
+}
+
+/// The Fetch programs (the artifact's pick-and-place, and its hook program calling its
+/// `pick_up_hook`), each on seeds 0..300 of its two tasks: with and without the slip, and without
+/// and with the bumps. Each header states these figures; `bench/fetch.md` sets them beside
+/// MuJoCo's.
+#[test]
+fn every_fetch_program_on_300_seeds_of_its_tasks() {
+    let files = programs("programs/fetch/artifact");
+    assert_eq!(files.len(), 2, "{files:?}");
+    insta::assert_snapshot!(fetch_table(&files, 0..300));
 }
 
 /// The Fetch curriculum's programs (`regusc curriculum programs/fetch/curriculum.json --out
@@ -290,33 +297,8 @@ fn every_fetch_program_on_300_seeds_of_its_tasks() {
 /// `bench/fetch.md` the figures on seeds 0..1000).
 #[test]
 fn every_fetch_curriculum_program_on_50_seeds_of_its_tasks() {
-    use regusc::domains::fetch::{Fetch, Task};
     let files = programs("programs/fetch");
     let names: Vec<String> = files.iter().map(|f| file_name(f)).collect();
     assert_eq!(names, ["hook.regus", "pickAndPlace.regus"]);
-    let mut table = String::from(
-        "program                          task                 mean     std      success  terminated by\n",
-    );
-    for f in &files {
-        let src = std::fs::read_to_string(f).expect("utf-8");
-        let tasks = if file_name(f).starts_with("hook") {
-            [Task::Hook, Task::HookBumps]
-        } else {
-            [Task::PickAndPlace, Task::PickAndPlaceNoSlip]
-        };
-        for task in tasks {
-            let row = evaluate(f, "fetch", 0..50, || Fetch::new(task));
-            assert_claim(&src, &row, &format!("seeds 0..50 of {}", task.name()));
-            table.push_str(&format!(
-                "{:<32} {:<20} {:>7.4}  {:>7.4}  {:>6.1}%  {}\n",
-                row.name,
-                task.name(),
-                row.mean,
-                row.std,
-                row.success * 100.0,
-                row.terminations
-            ));
-        }
-    }
-    insta::assert_snapshot!(table);
+    insta::assert_snapshot!(fetch_table(&files, 0..50));
 }

@@ -535,6 +535,35 @@ fn a_starting_program_has_its_procedure_calls_inlined() {
     assert!(synth::sketch_from_ir_ending(&early, &vocab, &[other]).is_err());
 }
 
+/// The mean reward of the program file `file` on highway search seeds, each run through `regusc
+/// run` with the density the search gives it: 0.2 for even thousands, 1.0 for odd ones.
+fn highway_search_mean(file: &str, seeds: &[u64]) -> f64 {
+    use crate::support::regusc;
+    let mut total = 0.0;
+    for s in seeds {
+        let task = if (s / 1000) % 2 == 0 {
+            "highwaySparse"
+        } else {
+            "highway"
+        };
+        let run = regusc(&[
+            "run",
+            file,
+            "--env",
+            "highway",
+            "--task",
+            task,
+            "--seed",
+            &s.to_string(),
+            "--format",
+            "json",
+        ]);
+        let r: serde_json::Value = serde_json::from_slice(&run.stdout).expect("json");
+        total += r["reward"].as_f64().expect("reward");
+    }
+    total / seeds.len() as f64
+}
+
 /// Highway's search maximizes the mean reward: the program it writes scores on the search seeds
 /// exactly the best mean it reports (re-run through `regusc run`, with the density the search gave
 /// each seed), and its held-out figure is `eval`'s.
@@ -587,35 +616,9 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
         .map(|s| s.as_u64().expect("seed"))
         .collect();
     assert_eq!(seeds, vec![0, 1000, 2000, 3000, 4000, 5000]);
-    let mut total = 0.0;
-    for s in &seeds {
-        // The search draws even thousands at density 0.2 and odd ones at 1.0.
-        let task = if (s / 1000) % 2 == 0 {
-            "highwaySparse"
-        } else {
-            "highway"
-        };
-        let run = regusc(&[
-            "run",
-            &file,
-            "--env",
-            "highway",
-            "--task",
-            task,
-            "--seed",
-            &s.to_string(),
-            "--format",
-            "json",
-        ]);
-        let r: serde_json::Value = serde_json::from_slice(&run.stdout).expect("json");
-        total += r["reward"].as_f64().expect("reward");
-    }
+    let mean = highway_search_mean(&file, &seeds);
     let best = v["search_reward"].as_f64().expect("search reward");
-    assert!(
-        (total / 6.0 - best).abs() < 1e-9,
-        "{} vs {best}",
-        total / 6.0
-    );
+    assert!((mean - best).abs() < 1e-9, "{mean} vs {best}");
     // Better than doing nothing: idling earns nothing and crashes.
     assert!(best > 1.0, "best {best}");
     // The program was chosen among the best on the search seeds by its mean on the selection
@@ -703,30 +706,7 @@ fn a_screened_highway_search_ranks_its_best_programs_on_the_check_seeds_too() {
             .collect()
     };
     let mean_on = |program: &str, name: &str, seeds: &[u64]| -> f64 {
-        let file = write(&dir, name, program);
-        let mut total = 0.0;
-        for s in seeds {
-            let task = if (s / 1000) % 2 == 0 {
-                "highwaySparse"
-            } else {
-                "highway"
-            };
-            let run = regusc(&[
-                "run",
-                &file,
-                "--env",
-                "highway",
-                "--task",
-                task,
-                "--seed",
-                &s.to_string(),
-                "--format",
-                "json",
-            ]);
-            let r: serde_json::Value = serde_json::from_slice(&run.stdout).expect("json");
-            total += r["reward"].as_f64().expect("reward");
-        }
-        total / seeds.len() as f64
+        highway_search_mean(&write(&dir, name, program), seeds)
     };
     let screened = search("2");
     let checks = seeds_of(&screened, "check_seeds");
