@@ -340,14 +340,45 @@ impl Elite {
 
 /// How a candidate's runs ended, one per search seed: where its children's runs may go on from.
 struct Runs<D> {
-    /// The path of the candidate's stop on its search seed: where its children differ from it.
-    at: Path,
-    /// Per seed: the run and, for a pause at a hole or breakpoint, the checkpoint there.
-    seeds: Vec<(exec::Run, Option<exec::Checkpoint<D>>)>,
+    /// Per seed: the run and what is kept of its checkpoint.
+    seeds: Vec<(exec::Run, Kept<D>)>,
+}
+
+/// What a queued candidate keeps of a run's checkpoint: only one taken at the path where its
+/// children differ can be resumed, so one taken elsewhere is only remembered. A queue of 20,000
+/// candidates with runs is what a long search holds, so this is what it holds them in.
+enum Kept<D> {
+    /// The run finished, or paused too early to keep a checkpoint.
+    Nothing,
+    /// The run paused, with a checkpoint, at another path than the children's difference.
+    Elsewhere,
+    /// The checkpoint at the children's difference.
+    Here(Box<exec::Checkpoint<D>>),
+}
+
+impl<D> Runs<D> {
+    /// The runs of a candidate whose children differ from it at `at` (its stop on its search
+    /// seed).
+    fn new(at: &Path, mut seeds: Vec<(exec::Run, Option<exec::Checkpoint<D>>)>) -> Runs<D> {
+        exec::share_conditions(&mut seeds);
+        let seeds = seeds
+            .into_iter()
+            .map(|(run, cp)| {
+                let kept = match cp {
+                    None => Kept::Nothing,
+                    Some(cp) if cp.path == *at => Kept::Here(Box::new(cp)),
+                    Some(_) => Kept::Elsewhere,
+                };
+                (run, kept)
+            })
+            .collect();
+        Runs { seeds }
+    }
 }
 
 impl<D: Domain + Clone> Runs<D> {
-    /// A child's run on seed `s` (a child differs from the candidate at `self.at` only): resumed
+    /// A child's run on seed `s` (a child differs from the candidate only where its checkpoints
+    /// [`Kept::Here`] were taken): resumed
     /// from the checkpoint when the candidate paused exactly there; the candidate's own run when
     /// that never reached `at` and ended without depending on the inferred conditions (at another
     /// hole, or done); `None` when it must run from the start.
@@ -360,16 +391,16 @@ impl<D: Domain + Clone> Runs<D> {
     ) -> Option<(exec::Run, Option<exec::Checkpoint<D>>, u64)> {
         let (run, checkpoint) = self.seeds.get(s)?;
         match (&run.stop, checkpoint) {
-            (_, Some(cp)) if cp.path == self.at => {
+            (_, Kept::Here(cp)) => {
                 // Paused exactly where the child differs: go on from there.
                 let before = cp.skills();
-                let (r, c) = exec::resume(prog, cp.clone(), table, mode);
+                let (r, c) = exec::resume(prog, (**cp).clone(), table, mode);
                 let new = r.skills - before;
                 Some((r, c, new))
             }
             // The child's statements after `at` may sit at other paths than the candidate's: the
             // checkpoint's path means nothing there, so the child keeps the run but no checkpoint.
-            (Stop::Hole { .. }, Some(_)) => Some((run.clone(), None, 0)),
+            (Stop::Hole { .. }, Kept::Elsewhere) => Some((run.clone(), None, 0)),
             (Stop::Done(_), _) => Some((run.clone(), None, 0)),
             _ => None,
         }
@@ -562,6 +593,7 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                             break 'pop Some(found);
                         }
                     }
+                    s.prune(budget - pops);
                 }
                 None
             }
@@ -573,7 +605,8 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
                 let queue = std::mem::take(&mut s.queue);
                 if params.stage_pops.is_some() {
                     // Kept for later, with fewer runs: it may never be searched again.
-                    let (queue, _) = shed(queue, s.cached, params.cached_runs / 8);
+                    let (queue, cached) = truncate(queue, s.cached, budget - pops);
+                    let (queue, _) = shed(queue, cached, params.cached_runs / 8);
                     saved.push(queue);
                 }
                 s.cached = 0;
@@ -599,6 +632,9 @@ pub fn complete<D: Domain + Clone + Send + Sync>(
     s.done(None)
 }
 
+/// Below this many queued candidates beyond twice the pops left, the queue is not pruned.
+const PRUNE_FLOOR: usize = 4096;
+
 /// `queue` with runs kept by its best `keep` candidates at most (`cached` hold them now), and
 /// how many hold them then.
 fn shed<D>(
@@ -617,6 +653,24 @@ fn shed<D>(
         }
     }
     (BinaryHeap::from(all), cached)
+}
+
+/// `queue` without the candidates that cannot be popped in `pops` more pops: all but its best
+/// `pops`, as every pop takes the best and a candidate queued later only pushes the others down.
+/// With how many of those kept hold their runs (`cached` hold them now).
+fn truncate<D>(
+    queue: BinaryHeap<Cand<D>>,
+    cached: usize,
+    pops: usize,
+) -> (BinaryHeap<Cand<D>>, usize) {
+    if queue.len() <= pops {
+        return (queue, cached);
+    }
+    // Ascending: the worst (popped last) first.
+    let mut all = queue.into_sorted_vec();
+    let dropped = all.len() - pops;
+    let lost = all.drain(..dropped).filter(|c| c.runs.is_some()).count();
+    (BinaryHeap::from(all), cached - lost)
 }
 
 fn count_loops(block: &[Stmt]) -> usize {
@@ -639,6 +693,18 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         self.horizon = horizons[stage];
         self.last = stage + 1 == goals.len();
         self.starts = self.base.iter().map(|d| self.staged(d)).collect();
+    }
+
+    /// Drop the queued candidates that cannot be popped in the `pops` pops left ([`truncate`])
+    /// once they are as many again as those that can (and past a floor, so that a short search
+    /// never sorts its queue). The search pops the same candidates in the same order, and a long
+    /// one (doorKey's 150,000 pops, dozens of children a pop) holds at most about twice its
+    /// remaining pops.
+    fn prune(&mut self, pops: usize) {
+        if self.queue.len() > 2 * pops + PRUNE_FLOOR {
+            let queue = std::mem::take(&mut self.queue);
+            (self.queue, self.cached) = truncate(queue, self.cached, pops);
+        }
     }
 
     /// The worst queued candidates lose their runs until half of `Params::cached_runs` keep
@@ -1046,10 +1112,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     Stop::Hole { path, .. } | Stop::Breakpoint { path, .. }
                         if self.params.resume =>
                     {
-                        Some(Runs {
-                            at: path.clone(),
-                            seeds,
-                        })
+                        Some(Runs::new(path, seeds))
                     }
                     _ => None,
                 };
@@ -1262,5 +1325,54 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             self.params.branch_shape,
         ));
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    fn cand(priority: f64, order: u64) -> Cand<()> {
+        Cand {
+            prog: Vec::new(),
+            search: 0,
+            stop: Stop::Done(Termination::End),
+            priority,
+            mean: 0.0,
+            order,
+            runs: None,
+        }
+    }
+
+    /// Truncating the queue to the pops left changes nothing the search can see: popped with
+    /// new candidates pushed between the pops, the truncated queue gives the same candidates in
+    /// the same order as the whole one. A truncation that kept the worst, or the first queued
+    /// instead of the best, gives another order.
+    #[test]
+    fn a_truncated_queue_pops_as_the_whole_one() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let (mut whole, mut all) = (BinaryHeap::new(), BinaryHeap::new());
+        let mut order = 0;
+        for _ in 0..500 {
+            order += 1;
+            // Few distinct priorities: ties are broken by the order of insertion.
+            let p = f64::from(rng.random_range(0..40u8));
+            whole.push(cand(p, order));
+            all.push(cand(p, order));
+        }
+        let pops = 120;
+        let (mut cut, cached) = truncate(all, 0, pops);
+        assert_eq!((cut.len(), cached), (pops, 0));
+        for _ in 0..pops {
+            let (a, b) = (whole.pop().unwrap(), cut.pop().unwrap());
+            assert_eq!((a.priority, a.order), (b.priority, b.order));
+            for _ in 0..3 {
+                order += 1;
+                let c = cand(f64::from(rng.random_range(0..40u8)), order);
+                whole.push(cand(c.priority, c.order));
+                cut.push(c);
+            }
+        }
     }
 }

@@ -113,7 +113,7 @@ pub struct Checkpoint<D> {
     pub path: Path,
     /// The program's inferred conditions when the run paused (for a run on a copy, they are the
     /// copy's, and a resumed run must start from them).
-    conditions: Vec<Stmt>,
+    conditions: std::sync::Arc<Vec<Stmt>>,
     reward: f64,
     skills: u64,
     iterations: u64,
@@ -124,6 +124,19 @@ impl<D> Checkpoint<D> {
     /// Environment steps (skills) taken before the pause.
     pub fn skills(&self) -> u64 {
         self.skills
+    }
+}
+
+/// Let the checkpoints of one candidate's runs that hold equal conditions share one copy of
+/// them. Most seeds of a candidate widen no condition the others did not, and a queue holding
+/// the runs of 20,000 candidates held mostly copies of their programs.
+pub fn share_conditions<D>(seeds: &mut [(Run, Option<Checkpoint<D>>)]) {
+    let mut distinct: Vec<std::sync::Arc<Vec<Stmt>>> = Vec::new();
+    for c in seeds.iter_mut().filter_map(|(_, c)| c.as_mut()) {
+        match distinct.iter().find(|d| **d == c.conditions) {
+            Some(d) => c.conditions = d.clone(),
+            None => distinct.push(c.conditions.clone()),
+        }
     }
 }
 
@@ -280,7 +293,7 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
         // Taken where the run paused, before the enclosing loops ended their iterations.
         let checkpoint = match &stop {
             Stop::Hole { .. } | Stop::Breakpoint { .. } => self.paused.map(|mut c| {
-                c.conditions = prog.to_vec();
+                c.conditions = std::sync::Arc::new(prog.to_vec());
                 c
             }),
             Stop::Done(_) => None,
@@ -343,7 +356,7 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
             self.paused = Some(Checkpoint {
                 domain: self.domain.clone(),
                 path: path.clone(),
-                conditions: Vec::new(),
+                conditions: std::sync::Arc::default(),
                 reward: self.reward,
                 skills: self.skills,
                 iterations: self.iterations,
@@ -540,5 +553,58 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                 })
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::prog::Abs;
+    use std::sync::Arc;
+
+    fn paused(conditions: Vec<Stmt>) -> (Run, Option<Checkpoint<()>>) {
+        let run = Run {
+            reward: 0.0,
+            stop: Stop::Done(Termination::End),
+            skills: 0,
+            done_in_loop: false,
+        };
+        let cp = Checkpoint {
+            domain: (),
+            path: Vec::new(),
+            conditions: Arc::new(conditions),
+            reward: 0.0,
+            skills: 0,
+            iterations: 0,
+            loops: Vec::new(),
+        };
+        (run, Some(cp))
+    }
+
+    /// Checkpoints with equal conditions end up holding one copy; unequal ones keep their own.
+    #[test]
+    fn equal_conditions_are_shared_and_unequal_ones_kept() {
+        let call = |known| Stmt::Act {
+            action: 0,
+            pre: Abs {
+                bottom: false,
+                known,
+                value: 0,
+            },
+            post: Abs::BOTTOM,
+        };
+        let mut seeds = vec![
+            paused(vec![call(1)]),
+            paused(vec![call(2)]),
+            paused(vec![call(1)]),
+            (paused(vec![]).0, None),
+            paused(vec![call(2)]),
+        ];
+        share_conditions(&mut seeds);
+        let c = |i: usize| seeds[i].1.as_ref().unwrap().conditions.clone();
+        assert!(Arc::ptr_eq(&c(0), &c(2)));
+        assert!(Arc::ptr_eq(&c(1), &c(4)));
+        assert!(!Arc::ptr_eq(&c(0), &c(1)));
+        assert_eq!(*c(1), vec![call(2)]);
     }
 }
