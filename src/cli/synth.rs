@@ -149,12 +149,13 @@ pub struct SynthArgs {
     pub elite: Option<usize>,
     /// Maximizing with `--checks`: how many of each completion's best complete programs on the
     /// search seeds are scored by their mean over the search and the check seeds together, the
-    /// others dropped (default 8 for highway; 0: the search seeds alone, the artifact's way).
+    /// others dropped (default 0: the search seeds alone, the artifact's way).
     #[arg(long, value_name = "N")]
     #[serde(default)]
     pub screen: Option<usize>,
     /// ACTION-LAZYBRANCH may also put a branch before the run of `if`s that precedes the call,
-    /// up to the enclosing loop body: the artifact's case 1 (default false; true for highway).
+    /// up to the enclosing loop body: the artifact's case 1 (default false; the ant curriculum's
+    /// steps turn it on).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub branch_before_ifs: Option<bool>,
     /// ACTION-LAZYBRANCH opens `if (ℓ) { a; while (ℓ) { ?? } ?? }` instead of `if (ℓ) { a; ?? }`:

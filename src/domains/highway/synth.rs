@@ -40,6 +40,25 @@
 //!   seeds: every completion starts its loop body with `laneRight()` (the first reward), so
 //!   the branches grow around `if (not rightIsClear())`, and no completion of 80 (or 200) pops
 //!   reaches the shape of the hand-written `highway.cautious.regus` (a front check first).
+//! - Measured and left off (2026-12-20; held-out dense / sparse means on 100000..101000 for
+//!   search seeds 0..3, against the artifact program's 8.84 / 21.39 and the cautious one's
+//!   10.81 / 24.90; the defaults give 5.67 / 24.81, 3.07 / 24.52, 4.35 / 24.50, 3.85 / 21.81):
+//!   - More search seeds: `--seeds 20 --max-env-steps 1000000` gives dense 5.67, 4.35, 3.9,
+//!     5.67; `--seeds 60` (80 or 200 pops, the sketch `while (true) { ?? }`) gives 5.67 and 2.2
+//!     on seeds 0 and 1. On the 20 seeds the cautious program scores 15.65, the artifact's 14.70
+//!     and the search's 15.05, so the objective is not what stops it: the completer does not
+//!     reach the cautious program. With 1000 or 3000 pops on that sketch it finds programs of
+//!     16.8 and 17.15 on the 20 seeds that score 4.1 and 4.2 held out: with more pops, it fits
+//!     the search seeds' traffic.
+//!   - Why the first choice decides: the five children of `while (true) { ?? }` all stop at a
+//!     breakpoint on the loop's second iteration, before any reward, so they tie at 0 and the
+//!     one popped first (laneRight on seed 0, faster on seed 1) holds the search; its siblings
+//!     are never popped again in 80 pops.
+//!   - Ranking a paused candidate by its reward scaled to the whole episode (r·30/k): 5.67,
+//!     1.27, 3.91, 3.85. By its least completion (holes removed, preconditions ignored, run to
+//!     the end): 0.43, 2.59, 0.01, 0.55 — every one-skill loop crashes or earns nothing, so the
+//!     search settles on programs that only slow down. Neither was kept.
+//!   - `--branch-before-ifs` (the artifact's case 1): 5.73, 3.59, 4.28, 3.85.
 
 use super::{Highway, Task};
 use crate::domain::Domain;
