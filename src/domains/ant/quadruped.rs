@@ -29,8 +29,14 @@
 //!   heading's world unit vector bent back towards the line of travel (the torso's lateral
 //!   coordinate when the heading was last changed) by `LATERAL_GAIN` per metre of offset, so the
 //!   drift stays bounded; for the first `line_settle` moves after a turn the line follows the
-//!   torso, so the old heading's momentum is not walked back. The gait's phase runs on between
-//!   moves; a turn only changes the direction.
+//!   torso, so the old heading's momentum is not walked back; instead the direction is bent
+//!   against the torso's velocity across the new heading (`turn_vel_gain` per m/s, at most
+//!   `vel_max`; `vel_gain` outside those moves, 0 by default), so the trot brakes the old
+//!   heading's momentum. For the first `turn_kd_moves` moves after a turn (the first move
+//!   counts as one) the motors' damping is `turn_kd` instead of `kd`: measured on the flat
+//!   floor, a softer kd flips a fast trot mostly in turns. Both are off in `Gait::DEFAULT` and on
+//!   in `Gait::BRAKING`. The gait's phase runs on between moves; a turn only changes the
+//!   direction.
 //! - **A flip** (the torso's up axis has z below [`FLIP_UP_Z`], or the state is not finite) ends
 //!   the run as a failure.
 //!
@@ -104,6 +110,15 @@ pub struct Gait {
     /// Moves after a turn during which the line of travel follows the torso (the sideways
     /// momentum of the old heading is not walked back).
     pub line_settle: u32,
+    /// Lateral damping: direction bend per m/s of the torso's velocity across the heading.
+    pub vel_gain: f64,
+    /// The same for the `line_settle` moves after a turn (the old heading's momentum).
+    pub turn_vel_gain: f64,
+    /// The velocity term's most.
+    pub vel_max: f64,
+    /// The motors' damping for the `turn_kd_moves` moves after a turn [N·m·s/rad].
+    pub turn_kd: f64,
+    pub turn_kd_moves: u32,
 }
 
 impl Gait {
@@ -125,6 +140,29 @@ impl Gait {
         pair_offset: PI,
         turn_blend: 0,
         line_settle: 10,
+        vel_gain: 0.0,
+        turn_vel_gain: 0.0,
+        vel_max: 0.0,
+        turn_kd: 10.0,
+        turn_kd_moves: 0,
+    };
+
+    /// A faster trot that brakes at turns (`bench/ant.md`, "The braking trot"): stiffer motors
+    /// (kp 350, kd 11) and the ankle's whole range (50° ± 20°), 0.5 of a direction bend per m/s
+    /// against the old heading's momentum for the 3 moves after a turn, and kd 12 for the 10
+    /// moves after it. π at 800 moves: 40% of 1000 seeds against the default's 0, but it flips
+    /// (8 of those 1000 seeds, 2 of W's), so it is not the default.
+    pub const BRAKING: Gait = Gait {
+        ankle_mid: 50.0 * PI / 180.0,
+        ankle_amp: 20.0 * PI / 180.0,
+        kp: 350.0,
+        kd: 11.0,
+        line_settle: 3,
+        turn_vel_gain: 0.5,
+        vel_max: 1.0,
+        turn_kd: 12.0,
+        turn_kd_moves: 10,
+        ..Gait::DEFAULT
     };
 
     /// Sets the field named `key` (as `examples/ant_gait.rs` names them; angles in degrees) to
@@ -149,6 +187,11 @@ impl Gait {
             "pair" => self.pair_offset = deg,
             "blend" => self.turn_blend = v as u32,
             "settle" => self.line_settle = v as u32,
+            "vlat" => self.vel_gain = v,
+            "vturn" => self.turn_vel_gain = v,
+            "vmax" => self.vel_max = v,
+            "kdturn" => self.turn_kd = v,
+            "kdmoves" => self.turn_kd_moves = v as u32,
             _ => return false,
         }
         true
@@ -487,10 +530,19 @@ impl Quadruped {
             self.since_turn = 0;
         }
         let g = self.gait;
-        if self.since_turn < g.line_settle {
+        let settling = self.since_turn < g.line_settle;
+        if settling {
             self.line = lateral;
         }
-        let bend = (-(lateral - self.line) * g.lateral_gain).clamp(-g.lateral_max, g.lateral_max);
+        let v = self.phys.bodies[self.torso].linvel();
+        let v_lat = -hy * f64::from(v.x) + hx * f64::from(v.y);
+        let kv = if settling {
+            g.turn_vel_gain
+        } else {
+            g.vel_gain
+        };
+        let bend = (-(lateral - self.line) * g.lateral_gain).clamp(-g.lateral_max, g.lateral_max)
+            + (-kv * v_lat).clamp(-g.vel_max, g.vel_max);
         // The walking direction in the world, then in the torso's frame.
         let (mut ux, mut uy) = (hx - hy * bend, hy + hx * bend);
         if let Some(p) = self.previous.filter(|_| self.since_turn < g.turn_blend) {
@@ -500,6 +552,11 @@ impl Quadruped {
             ux += w * px;
             uy += w * py;
         }
+        let kd = if self.since_turn < g.turn_kd_moves {
+            g.turn_kd
+        } else {
+            g.kd
+        };
         self.since_turn = self.since_turn.saturating_add(1);
         let n = (ux * ux + uy * uy).sqrt();
         let yaw = self.yaw();
@@ -534,12 +591,7 @@ impl Quadruped {
                             .map(|l| &mut l.joint.data),
                     };
                     if let Some(data) = data {
-                        data.set_motor_position(
-                            JointAxis::AngX,
-                            t as f32,
-                            g.kp as f32,
-                            g.kd as f32,
-                        );
+                        data.set_motor_position(JointAxis::AngX, t as f32, g.kp as f32, kd as f32);
                     }
                 }
             }

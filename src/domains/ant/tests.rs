@@ -499,6 +499,51 @@ fn the_quadruped_turns_without_flipping() {
     assert!(per_move > 0.045, "{per_move} m per move along the heading");
 }
 
+/// `Gait::BRAKING` (stiffer motors, braking and damping after a turn): straight, over 200 moves
+/// from a standstill, it advances farther than the default trot in every direction (about 0.092
+/// against 0.081 m per move measured, `bench/ant.md`); turning every 30 moves as above it stays
+/// upright (its turn fields are exercised) and advances more than 0.045 m per move along the
+/// heading of the moment.
+#[test]
+fn the_braking_trot_walks_faster_and_turns_upright() {
+    use super::quadruped::{Gait, Quadruped};
+    let walk = |g: Gait, h: Heading| {
+        let mut q = Quadruped::new(0.0, 0.0, &[], 5, 1.0, g);
+        let (x0, y0) = q.position();
+        for _ in 0..200 {
+            q.step(h);
+        }
+        assert!(!q.flipped(), "{h:?}");
+        let (hx, hy) = h.unit();
+        (hx * (q.position().0 - x0) + hy * (q.position().1 - y0)) / 200.0
+    };
+    for h in Heading::ALL {
+        let (fast, default) = (walk(Gait::BRAKING, h), walk(Gait::DEFAULT, h));
+        eprintln!("{h:?}: braking {fast:.4}, default {default:.4} m per move");
+        assert!(fast > default, "{h:?}: {fast} against {default} m per move");
+    }
+    let mut q = Quadruped::new(0.0, 0.0, &[], 2, 1.0, Gait::BRAKING);
+    let mut h = Heading::ALL[0];
+    let mut advance = 0.0;
+    for m in 0..240 {
+        if m > 0 && m % 30 == 0 {
+            h = if (m / 30) % 3 == 0 {
+                h.right()
+            } else {
+                h.left()
+            };
+        }
+        let (x0, y0) = q.position();
+        q.step(h);
+        let (hx, hy) = h.unit();
+        advance += hx * (q.position().0 - x0) + hy * (q.position().1 - y0);
+        assert!(q.up_z() > 0.5, "move {m}: up·z {}", q.up_z());
+    }
+    let per_move = advance / 240.0;
+    eprintln!("braking, turns every 30 moves: {per_move:.4} m per move along the heading");
+    assert!(per_move > 0.045, "{per_move} m per move along the heading");
+}
+
 /// A quadruped episode is a function of its seed, and a copy taken mid-episode goes on exactly
 /// as the original; the predicates read the torso's position.
 #[test]
