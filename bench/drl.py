@@ -58,25 +58,61 @@ def ppo_success(model, env_id: str, episodes: int) -> tuple[float, float]:
     return wins / episodes, float(np.mean(returns))
 
 
-def write(a: argparse.Namespace, rows: list) -> None:
-    """The table of `rows` to `a.out`."""
+COLUMNS = 11
+
+
+def row_text(row: tuple) -> str:
+    env, task, steps, wall, rate, ret, budget, capped, ran, pwall, prate, pret = row
+    return (
+        f"| {env} | {task} | {steps:,} | {wall:.1f} | {rate:.1%} | {ret:.3f} "
+        f"| {budget:,}{'*' if capped else ''} | {ran:,} | {pwall:.1f} | {prate:.1%} | {pret:.3f} |"
+    )
+
+
+def earlier_rows(out: Path) -> dict:
+    """The rows of the table already in `out`, by (domain, task)."""
+    rows = {}
+    if not out.exists():
+        return rows
+    for line in out.read_text(encoding="utf-8").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if cells[0] == "domain" or cells[0].startswith("-"):
+            continue
+        if len(cells) == COLUMNS - 1:
+            # A row from before the regusc mean-return column.
+            cells.insert(5, "–")
+        if len(cells) == COLUMNS:
+            rows[(cells[0], cells[1])] = "| " + " | ".join(cells) + " |"
+    return rows
+
+
+def write(a: argparse.Namespace, rows: dict) -> None:
+    """The table of `rows` (text by (domain, task)) to `a.out`, in the order of every task, with
+    the tasks not measured yet named."""
     lines = [
         "# ReGuS against PPO (`python bench/drl.py`)",
         "",
         f"PPO (Stable-Baselines3, `MlpPolicy`, seed {a.seed}) trains for the environment steps "
         f"`regusc synth` used, at most {a.cap:,}; both are measured on the held-out seeds "
         f"{HELD_OUT}..{HELD_OUT + a.episodes}. A budget marked * is capped. PPO collects whole "
-        "rollouts of 2048 steps, so it runs at least that many. Wall times are on a shared machine.",
+        "rollouts of 2048 steps, so it runs at least that many. Wall times are on a shared machine. "
+        "Success is the domain's (highway: no crash); the mean return is the episode reward both "
+        "maximize (– in rows measured before the column).",
         "",
-        "| domain | task | regusc steps | regusc s | regusc success | PPO budget | PPO steps run | "
-        "PPO s | PPO success | PPO mean return |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| domain | task | regusc steps | regusc s | regusc success | regusc mean return | "
+        "PPO budget | PPO steps run | PPO s | PPO success | PPO mean return |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for env, task, steps, wall, rate, budget, capped, ran, pwall, prate, pret in rows:
-        lines.append(
-            f"| {env} | {task} | {steps:,} | {wall:.1f} | {rate:.1%} | {budget:,}{'*' if capped else ''}"
-            f" | {ran:,} | {pwall:.1f} | {prate:.1%} | {pret:.3f} |"
-        )
+    every = tasks_of(None)
+    order = {k: i for i, k in enumerate(every)}
+    for key in sorted(rows, key=lambda k: order.get(k, len(order))):
+        lines.append(rows[key])
+    missing = [f"{e}:{t}" for e, t in every if (e, t) not in rows]
+    if missing:
+        lines += [
+            "",
+            f"**Partial**: {len(rows)} of {len(every)} tasks measured; not yet: {', '.join(missing)}.",
+        ]
     a.out.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
@@ -88,6 +124,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--timeout", type=float, default=600.0, help="synth's budget per task (s)")
     ap.add_argument("--out", type=Path, default=Path(__file__).with_name("drl.md"))
+    ap.add_argument("--fresh", action="store_true",
+                    help="start a new table (default: keep the rows of other tasks in --out)")
     a = ap.parse_args()
 
     from stable_baselines3 import PPO  # imported late: `--help` works without it
@@ -96,7 +134,7 @@ def main() -> None:
 
     torch.set_num_threads(1)
 
-    rows = []
+    rows = {} if a.fresh else earlier_rows(a.out)
     for env, task in tasks_of(a.tasks):
         env_id = rg.env_id(env, task)
         r = regusc.synth(env=env, task=task, seed=a.seed, timeout=a.timeout)
@@ -109,8 +147,8 @@ def main() -> None:
         ppo_wall = time.monotonic() - start
         ppo_rate, ppo_return = ppo_success(model, env_id, a.episodes)
         # PPO collects whole rollouts (2048 steps each): what it used, at least the budget.
-        rows.append(
-            (env, task, r.environment_steps, r.wall_seconds, ev.success_rate, budget,
+        rows[(env, task)] = row_text(
+            (env, task, r.environment_steps, r.wall_seconds, ev.success_rate, ev.mean_reward, budget,
              r.environment_steps > a.cap, model.num_timesteps, ppo_wall, ppo_rate, ppo_return)
         )
         print(f"{env}/{task}: regusc {ev.success_rate:.1%} in {r.wall_seconds:.1f} s, "
