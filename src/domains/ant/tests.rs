@@ -472,13 +472,11 @@ fn the_quadruped_gaits_walk_fast() {
     }
 }
 
-/// Turning as a maze program does (left or right every 30 moves), the robot stays upright and
-/// keeps advancing along the heading of the moment by more than 0.045 m per move (about 0.06
-/// measured; the 1.75 Hz trot managed about 0.02).
-#[test]
-fn the_quadruped_turns_without_flipping() {
-    use super::quadruped::{Gait, Quadruped};
-    let mut q = Quadruped::new(0.0, 0.0, &[], 2, 1.0, Gait::DEFAULT);
+/// Seed 2's robot with gait `g`, turning as a maze program does (left or right every 30 moves)
+/// for 240 moves: its mean advance per move along the heading of the moment; it must stay
+/// upright (up·z above 0.5) on every move.
+fn turning_advance(g: super::quadruped::Gait) -> f64 {
+    let mut q = super::quadruped::Quadruped::new(0.0, 0.0, &[], 2, 1.0, g);
     let mut h = Heading::ALL[0];
     let mut advance = 0.0;
     for m in 0..240 {
@@ -495,7 +493,15 @@ fn the_quadruped_turns_without_flipping() {
         advance += hx * (q.position().0 - x0) + hy * (q.position().1 - y0);
         assert!(q.up_z() > 0.5, "move {m}: up·z {}", q.up_z());
     }
-    let per_move = advance / 240.0;
+    advance / 240.0
+}
+
+/// Turning as a maze program does (left or right every 30 moves), the robot stays upright and
+/// keeps advancing along the heading of the moment by more than 0.045 m per move (about 0.06
+/// measured; the 1.75 Hz trot managed about 0.02).
+#[test]
+fn the_quadruped_turns_without_flipping() {
+    let per_move = turning_advance(super::quadruped::Gait::DEFAULT);
     assert!(per_move > 0.045, "{per_move} m per move along the heading");
 }
 
@@ -522,24 +528,7 @@ fn the_braking_trot_walks_faster_and_turns_upright() {
         eprintln!("{h:?}: braking {fast:.4}, default {default:.4} m per move");
         assert!(fast > default, "{h:?}: {fast} against {default} m per move");
     }
-    let mut q = Quadruped::new(0.0, 0.0, &[], 2, 1.0, Gait::BRAKING);
-    let mut h = Heading::ALL[0];
-    let mut advance = 0.0;
-    for m in 0..240 {
-        if m > 0 && m % 30 == 0 {
-            h = if (m / 30) % 3 == 0 {
-                h.right()
-            } else {
-                h.left()
-            };
-        }
-        let (x0, y0) = q.position();
-        q.step(h);
-        let (hx, hy) = h.unit();
-        advance += hx * (q.position().0 - x0) + hy * (q.position().1 - y0);
-        assert!(q.up_z() > 0.5, "move {m}: up·z {}", q.up_z());
-    }
-    let per_move = advance / 240.0;
+    let per_move = turning_advance(Gait::BRAKING);
     eprintln!("braking, turns every 30 moves: {per_move:.4} m per move along the heading");
     assert!(per_move > 0.045, "{per_move} m per move along the heading");
 }
