@@ -1,8 +1,12 @@
 """ReGuS against a deep-RL baseline (the paper's Figs. 20 and 22): PPO on the same environments.
 
-For every task, `regusc.synth` runs with its defaults (within `--timeout`; the MiniGrid tasks
-other than the crossings need `regusc curriculum`, and are reported as synth finds them alone); the environment steps it used (skills
-applied, over all its runs) are PPO's training budget, capped at 2 million; Stable-Baselines3's
+For every task, regusc synthesizes a program as a user would: a task of a shipped curriculum
+(`programs/<env>/curriculum.json`) by `regusc curriculum` (run once per domain through the
+binary, `--regusc`), its budget the environment steps of that task and every earlier one it
+builds on; a task in no curriculum by `regusc.synth` with its defaults (within `--timeout`);
+antW and antPi (no search of their own: the paper evaluates antS's program there) and hookBumps
+(the hook's program on the bumpy table) with the program and steps of the task they reuse. The
+environment steps (skills applied, over all its runs) are PPO's training budget, capped at 2 million; Stable-Baselines3's
 PPO then trains on the task's Gymnasium environment (`regusc.gym`, one skill per action, the
 abstract state as observation) and both are measured on the same held-out seeds. The table goes
 to `bench/drl.md`.
@@ -17,6 +21,10 @@ Not part of CI: PPO's budget is millions of steps per task.
 from __future__ import annotations
 
 import argparse
+import json
+import os
+import subprocess
+import tempfile
 import time
 from pathlib import Path
 
@@ -41,6 +49,67 @@ def tasks_of(spec: list[str] | None) -> list[tuple[str, str]]:
     return out
 
 
+ROOT = Path(__file__).resolve().parent.parent
+# Tasks with no search of their own: the program of another task, evaluated here.
+REUSE = {("ant", "antW"): "antS", ("ant", "antPi"): "antS", ("fetch", "hookBumps"): "hook"}
+
+
+class Solved:
+    """What regusc spent on a task and the program it got."""
+
+    def __init__(self, program, steps: int, wall: float, how: str):
+        self.program, self.steps, self.wall, self.how = program, steps, wall, how
+
+
+def curriculum_of(env: str) -> tuple[Path, list[str]] | None:
+    path = ROOT / "programs" / env / "curriculum.json"
+    if not path.exists():
+        return None
+    return path, [t["task"] for t in json.loads(path.read_text(encoding="utf-8"))["tasks"]]
+
+
+def run_curriculum(a: argparse.Namespace, env: str, cache: dict) -> dict:
+    """Every task of `env`'s curriculum: its `Solved` (cumulative steps and seconds), by name."""
+    if env in cache:
+        return cache[env]
+    path, _ = curriculum_of(env)
+    out = Path(tempfile.mkdtemp(prefix=f"drl-{env}-"))
+    start = time.monotonic()
+    done = subprocess.run(
+        [a.regusc, "curriculum", str(path), "--out", str(out), "--format", "json", "--keep-going"],
+        capture_output=True, text=True, cwd=ROOT,
+    )
+    wall = time.monotonic() - start
+    if not done.stdout.strip():
+        raise SystemExit(f"regusc curriculum {path} failed:\n{done.stderr}")
+    report = json.loads(done.stdout.strip().splitlines()[-1])
+    solved, steps, seconds = {}, 0, 0.0
+    for t in report["tasks"]:
+        steps += t["environment_steps"]
+        seconds += t["seconds"]
+        source = (out / f"{t['task']}.regus").read_text(encoding="utf-8")
+        program = regusc.compile(source, env, name=f"{t['task']}.regus", lib=[out / "lib"])
+        solved[t["task"]] = Solved(program, steps, seconds, f"curriculum ({t['status']})")
+    print(f"{env}: curriculum in {wall:.1f} s", flush=True)
+    cache[env] = solved
+    return solved
+
+
+def solve(a: argparse.Namespace, env: str, task: str, cache: dict) -> Solved:
+    """regusc's program for `task` and what it cost (see the module's docstring)."""
+    target = REUSE.get((env, task), task)
+    cur = curriculum_of(env)
+    if cur and target in cur[1]:
+        s = run_curriculum(a, env, cache)[target]
+    elif target != task:
+        s = solve(a, env, target, cache)
+    else:
+        r = regusc.synth(env=env, task=task, seed=a.seed, timeout=a.timeout)
+        return Solved(r.compile(), r.environment_steps, r.wall_seconds, "synth")
+    how = s.how if target == task else f"{target}'s program"
+    return Solved(s.program, s.steps, s.wall, how)
+
+
 def ppo_success(model, env_id: str, episodes: int) -> tuple[float, float]:
     """PPO's greedy policy on the held-out seeds: success rate and mean return."""
     env = rg.make(env_id)
@@ -58,13 +127,13 @@ def ppo_success(model, env_id: str, episodes: int) -> tuple[float, float]:
     return wins / episodes, float(np.mean(returns))
 
 
-COLUMNS = 11
+COLUMNS = 12
 
 
 def row_text(row: tuple) -> str:
-    env, task, steps, wall, rate, ret, budget, capped, ran, pwall, prate, pret = row
+    env, task, how, steps, wall, rate, ret, budget, capped, ran, pwall, prate, pret = row
     return (
-        f"| {env} | {task} | {steps:,} | {wall:.1f} | {rate:.1%} | {ret:.3f} "
+        f"| {env} | {task} | {how} | {steps:,} | {wall:.1f} | {rate:.1%} | {ret:.3f} "
         f"| {budget:,}{'*' if capped else ''} | {ran:,} | {pwall:.1f} | {prate:.1%} | {pret:.3f} |"
     )
 
@@ -78,9 +147,12 @@ def earlier_rows(out: Path) -> dict:
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if cells[0] == "domain" or cells[0].startswith("-"):
             continue
-        if len(cells) == COLUMNS - 1:
+        if len(cells) == COLUMNS - 2:
             # A row from before the regusc mean-return column.
             cells.insert(5, "–")
+        if len(cells) == COLUMNS - 1:
+            # A row from before the column of how regusc got its program: synth.
+            cells.insert(2, "synth")
         if len(cells) == COLUMNS:
             rows[(cells[0], cells[1])] = "| " + " | ".join(cells) + " |"
     return rows
@@ -93,15 +165,17 @@ def write(a: argparse.Namespace, rows: dict) -> None:
         "# ReGuS against PPO (`python bench/drl.py`)",
         "",
         f"PPO (Stable-Baselines3, `MlpPolicy`, seed {a.seed}) trains for the environment steps "
-        f"`regusc synth` used, at most {a.cap:,}; both are measured on the held-out seeds "
+        "regusc used to get its program (\"regusc by\": `regusc synth`, or `regusc curriculum` with "
+        "the steps of the task and the earlier ones it builds on, or another task's program and "
+        f"steps), at most {a.cap:,}; both are measured on the held-out seeds "
         f"{HELD_OUT}..{HELD_OUT + a.episodes}. A budget marked * is capped. PPO collects whole "
         "rollouts of 2048 steps, so it runs at least that many. Wall times are on a shared machine. "
         "Success is the domain's (highway: no crash); the mean return is the episode reward both "
         "maximize (– in rows measured before the column).",
         "",
-        "| domain | task | regusc steps | regusc s | regusc success | regusc mean return | "
+        "| domain | task | regusc by | regusc steps | regusc s | regusc success | regusc mean return | "
         "PPO budget | PPO steps run | PPO s | PPO success | PPO mean return |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     every = tasks_of(None)
     order = {k: i for i, k in enumerate(every)}
@@ -124,6 +198,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--timeout", type=float, default=600.0, help="synth's budget per task (s)")
     ap.add_argument("--out", type=Path, default=Path(__file__).with_name("drl.md"))
+    ap.add_argument("--regusc", default=os.environ.get("REGUSC", str(ROOT / "target/release/regusc")),
+                    help="the regusc binary, for `regusc curriculum` (default: target/release/regusc)")
     ap.add_argument("--fresh", action="store_true",
                     help="start a new table (default: keep the rows of other tasks in --out)")
     a = ap.parse_args()
@@ -135,12 +211,12 @@ def main() -> None:
     torch.set_num_threads(1)
 
     rows = {} if a.fresh else earlier_rows(a.out)
+    cache: dict = {}
     for env, task in tasks_of(a.tasks):
         env_id = rg.env_id(env, task)
-        r = regusc.synth(env=env, task=task, seed=a.seed, timeout=a.timeout)
-        program = r.compile()
-        ev = program.eval(task, seeds=range(HELD_OUT, HELD_OUT + a.episodes))
-        budget = min(r.environment_steps, a.cap)
+        r = solve(a, env, task, cache)
+        ev = r.program.eval(task, seeds=range(HELD_OUT, HELD_OUT + a.episodes))
+        budget = min(r.steps, a.cap)
         start = time.monotonic()
         model = PPO("MlpPolicy", rg.make(env_id), seed=a.seed, verbose=0, device="cpu")
         model.learn(total_timesteps=max(budget, 1))
@@ -148,10 +224,10 @@ def main() -> None:
         ppo_rate, ppo_return = ppo_success(model, env_id, a.episodes)
         # PPO collects whole rollouts (2048 steps each): what it used, at least the budget.
         rows[(env, task)] = row_text(
-            (env, task, r.environment_steps, r.wall_seconds, ev.success_rate, ev.mean_reward, budget,
-             r.environment_steps > a.cap, model.num_timesteps, ppo_wall, ppo_rate, ppo_return)
+            (env, task, r.how, r.steps, r.wall, ev.success_rate, ev.mean_reward, budget,
+             r.steps > a.cap, model.num_timesteps, ppo_wall, ppo_rate, ppo_return)
         )
-        print(f"{env}/{task}: regusc {ev.success_rate:.1%} in {r.wall_seconds:.1f} s, "
+        print(f"{env}/{task}: regusc ({r.how}) {ev.success_rate:.1%} in {r.wall:.1f} s, "
               f"PPO {ppo_rate:.1%} in {ppo_wall:.1f} s ({budget} steps)", flush=True)
         # The table so far, after every task: a long run that is stopped keeps its rows.
         write(a, rows)

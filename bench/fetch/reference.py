@@ -299,6 +299,7 @@ class Episode:
         self.slip_events = []   # what happened after each slip
         self.pending_slip = None
         self.first_grasp_offset = None  # block - grip at the first grasped step
+        self.trailing_close = 0  # physical skills in a row at the end that were close_gripper
         self.sim_time = 0.0
         self.trace = [] if trace else None
         self.init = {"goal": goal.tolist(), "block_xy": obj.tolist(), "goal_in_air": in_air}
@@ -347,6 +348,7 @@ class Episode:
             d.step(action)
             self.sim_time += time.perf_counter() - t0
             self.sim_steps += 1
+            self.trailing_close = self.trailing_close + 1 if name == "close_gripper" else 0
         self.steps += 1
         # bookkeeping
         inside = d.pred("block_inside_gripper")
@@ -420,6 +422,8 @@ class Episode:
                     self.run_stmts(body)
 
     def record(self):
+        d = self.dom
+        body = mujoco.mj_name2id(d.model, mujoco.mjtObj.mjOBJ_BODY, "object0")
         return {
             "seed": self.seed,
             "reward": self.reward,
@@ -433,6 +437,13 @@ class Episode:
             "first_grasp_offset": self.first_grasp_offset,
             "slips": self.slips,
             "goal_in_air": self.init["goal_in_air"],
+            # How the episode ended: the block's final pose (w, x, y, z) and the fingers, and how
+            # many of the last physical skills were `close_gripper` (a long run: the fingers
+            # close on the block and never reach "closed").
+            "final_block": [round(float(x), 6) for x in d.block],
+            "final_block_quat": [round(float(x), 6) for x in d.data.xquat[body]],
+            "final_fingers": [round(float(x), 6) for x in d.fingers],
+            "trailing_close": self.trailing_close,
         }
 
 

@@ -161,6 +161,9 @@ pub struct Frame {
     pub skill: Option<&'static str>,
     /// Whether the slip opened the gripper on this step.
     pub slipped: bool,
+    /// The block's `inGripper` and `grasped` here.
+    pub block_inside: bool,
+    pub block_grasped: bool,
     pub reward: f64,
     pub skills: u64,
 }
@@ -221,6 +224,11 @@ impl Fetch {
         &self.scene
     }
 
+    /// The scene, to set up an experiment (see [`Scene::place_block`]).
+    pub fn scene_mut(&mut self) -> &mut Scene {
+        &mut self.scene
+    }
+
     pub fn world(&self) -> &World {
         &self.world
     }
@@ -257,6 +265,8 @@ impl Fetch {
             goal: self.world.goal,
             skill: None,
             slipped: false,
+            block_inside: self.inside(self.scene.block()),
+            block_grasped: self.block_grasped(),
             reward: self.reward,
             skills: self.skills,
         }

@@ -338,6 +338,17 @@ impl Scene {
         self.steps += 1;
     }
 
+    /// Put the block at rest at `centre`, turned by `yaw` radians about the vertical (for
+    /// experiments such as `examples/fetch_squeeze.rs` and the tests).
+    pub fn place_block(&mut self, centre: V3, yaw: f64) {
+        if let Some(b) = self.phys.bodies.get_mut(self.block) {
+            let rotation = Rotation::from_rotation_z(yaw as f32);
+            b.set_position(Pose::from_parts(v(centre), rotation), true);
+            b.set_linvel(Vector::ZERO, true);
+            b.set_angvel(Vector::ZERO, true);
+        }
+    }
+
     /// The grip site.
     pub fn grip(&self) -> V3 {
         from(self.phys.bodies[self.palm].translation())

@@ -225,3 +225,56 @@ fn pick_and_place_searches_the_blocks_vocabulary_with_idle_unconditioned() {
     assert!(synth::config(Task::Hook).vocabulary.is_none());
     assert_eq!(synth::config(Task::PickAndPlace).enough, Some(0.95));
 }
+
+/// A flat block right under the open gripper, turned by `yaw` degrees about the vertical; the
+/// gripper goes down as `moveDown` does and closes ten times (`bench/fetch/squeeze.py` does the
+/// same in MuJoCo). Finger 0 after every close, whether `gripperOpen()` and `grasped(block)` hold
+/// at the end, and the block's yaw then (degrees, modulo 90).
+fn squeeze(yaw: f64) -> (Vec<f64>, bool, bool, f64) {
+    let mut f = Fetch::new(Task::PickAndPlaceNoSlip);
+    f.reset_seed(0);
+    let g = f.scene().grip();
+    let centre = V3::new(g.x, g.y, sim::TABLE_TOP + sim::BLOCK_HALF);
+    f.scene_mut().place_block(centre, yaw.to_radians());
+    f.skill(OPEN_GRIPPER, &[]);
+    let mut downs = 0;
+    while !f.predicate(IN_GRIPPER, &[BLOCK]) && downs < 12 {
+        f.skill(MOVE_DOWN, &[BLOCK]);
+        downs += 1;
+    }
+    let fingers: Vec<f64> = (0..10)
+        .map(|_| {
+            f.skill(CLOSE_GRIPPER, &[]);
+            f.scene().finger(0)
+        })
+        .collect();
+    let [w, _, _, z] = f.scene().block_rotation();
+    let end = (2.0 * z.atan2(w)).to_degrees().rem_euclid(90.0);
+    (
+        fingers,
+        f.predicate(GRIPPER_OPEN, &[]),
+        f.predicate(GRASPED, &[BLOCK]),
+        end,
+    )
+}
+
+/// MuJoCo squares a turned block up between the closing pads and grasps it for every yaw up to
+/// 40° (`bench/fetch/squeeze.py`; the table in `bench/fetch.md`). rapier's exact Coulomb friction
+/// (μ 1) does so only for small turns: from 20° the pads stay on the block's corners, `gripperOpen()`
+/// keeps holding and the artifact's program closes forever. That jam is the measured cause of the
+/// slip-0.2 gap to MuJoCo (36 of rapier's 57 failures on seeds 0..300, none of MuJoCo's 25). The
+/// second half pins the deviation: when it fails, the jam is gone and `bench/fetch.md` is stale.
+#[test]
+fn a_turned_block_is_grasped_as_in_mujoco_up_to_10_degrees_and_jams_from_20() {
+    for yaw in [0.0, 10.0] {
+        let (fingers, open, grasped, _) = squeeze(yaw);
+        assert!(!open && grasped, "yaw {yaw}: fingers {fingers:.4?}");
+    }
+    for yaw in [20.0, 30.0, 40.0] {
+        let (fingers, open, grasped, end) = squeeze(yaw);
+        assert!(
+            open && !grasped && (end - yaw).abs() < 5.0,
+            "yaw {yaw}: fingers {fingers:.4?}, turned to {end:.1}: the known jam is gone"
+        );
+    }
+}
