@@ -88,7 +88,7 @@ def run_curriculum(a: argparse.Namespace, env: str, cache: dict) -> dict:
         steps += t["environment_steps"]
         seconds += t["seconds"]
         source = (out / f"{t['task']}.regus").read_text(encoding="utf-8")
-        program = regusc.compile(source, env, name=f"{t['task']}.regus", lib=[out / "lib"])
+        program = regusc.compile(source, env, name=f"{t['task']}.regus", lib=[out])
         solved[t["task"]] = Solved(program, steps, seconds, f"curriculum ({t['status']})")
     print(f"{env}: curriculum in {wall:.1f} s", flush=True)
     cache[env] = solved
