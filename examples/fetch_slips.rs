@@ -5,7 +5,8 @@
 //! and without a slip since the last grasp.
 //!
 //! `cargo run --release --example fetch_slips -- [seeds] [program]` (default 300 seeds and the
-//! artifact's `programs/fetch/artifact/pickAndPlace.regus`), on the task `pickAndPlace`.
+//! artifact's `programs/fetch/artifact/pickAndPlace.regus`), on the task `pickAndPlace`
+//! (`pickAndPlaceNoSlip` with `NOSLIP=1`); `TRACE=<seed>` prints that episode skill by skill.
 
 use regusc::domains::fetch::{Fetch, Task};
 use regusc::session::Session;
@@ -39,7 +40,12 @@ fn main() {
     // Failures whose last ten physical skills or more were `closeGripper`.
     let mut jams = 0;
     for seed in 0..seeds {
-        let mut f = Fetch::new(Task::PickAndPlace);
+        let task = if std::env::var_os("NOSLIP").is_some() {
+            Task::PickAndPlaceNoSlip
+        } else {
+            Task::PickAndPlace
+        };
+        let mut f = Fetch::new(task);
         f.set_recording(true);
         regusc::domain::Domain::reset_seed(&mut f, seed);
         let o = regusc::eval::run(&program, &mut f, regusc::eval::Limits::default());
