@@ -139,7 +139,9 @@ pub trait Domain {
 
     /// `None` while the run may go on; otherwise why it must stop.
     fn status(&self) -> Option<Termination>;
-    /// One loop iteration ended.
+    /// One loop iteration ended. It may count toward the fuel or a stall limit, but it changes
+    /// no predicate's value: only `skill` does (the synthesizer reuses the abstract state after
+    /// one skill as the state before the next).
     fn end_iteration(&mut self);
     /// The fuel counter reported as `steps`.
     fn steps(&self) -> u64;

@@ -103,6 +103,9 @@ struct Machine<'t, 'a, D> {
     capture: bool,
     paused: Option<Checkpoint<D>>,
     done_in_loop: bool,
+    /// α(σ) after the last skill: the state before the next one, as nothing but a skill changes
+    /// a predicate (`Domain::end_iteration` does not); `None` before the first skill of a run.
+    after: Option<u64>,
 }
 
 /// A run paused at a hole or a breakpoint: what it takes to go on from the statement at `path`
@@ -160,6 +163,7 @@ pub fn run_capture<D: Domain + Clone>(
         capture: true,
         paused: None,
         done_in_loop: false,
+        after: None,
     };
     let mut path = Vec::new();
     let flow = m.block(prog, &mut path);
@@ -195,6 +199,7 @@ pub fn resume<D: Domain + Clone>(
         capture: true,
         paused: None,
         done_in_loop: false,
+        after: None,
     };
     join_conditions(prog, &conditions, Some(&target));
     let mut path = Vec::new();
@@ -334,6 +339,7 @@ pub fn run<D: Domain + Clone>(
         capture: false,
         paused: None,
         done_in_loop: false,
+        after: None,
     };
     let mut path = Vec::new();
     let stop = match m.block(prog, &mut path) {
@@ -470,7 +476,10 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                 let before = if self.mode == Mode::Forced {
                     0
                 } else {
-                    let state = self.table.state(self.domain);
+                    let state = match self.after.take() {
+                        Some(state) => state,
+                        None => self.table.state(self.domain),
+                    };
                     // ACTION-LAZYBRANCH applies here: the completer inserts the branch.
                     if self.mode == Mode::Infer && !pre.bottom && !pre.admits(state) {
                         self.pause(path);
@@ -502,6 +511,7 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                 self.reward += r;
                 if self.mode != Mode::Forced {
                     let after = self.table.state(self.domain);
+                    self.after = Some(after);
                     rules::action_hoare(pre, post, before, after, self.table.instances.len());
                     if a.unconditioned {
                         pre.forget(u64::MAX);
