@@ -8,6 +8,8 @@
 //! artifact's `programs/fetch/artifact/pickAndPlace.regus`), on the task `pickAndPlace`
 //! (`pickAndPlaceNoSlip` with `NOSLIP=1`); `TRACE=<seed>` prints that episode skill by skill.
 
+use nalgebra::{Quaternion, UnitQuaternion};
+use regusc::domains::fetch::sim::V3;
 use regusc::domains::fetch::{Fetch, Task};
 use regusc::session::Session;
 use std::collections::BTreeMap;
@@ -39,12 +41,13 @@ fn main() {
     let (mut successes, mut drops_after_slip, mut drops_unforced, mut steps) = (0u64, 0, 0, 0);
     // Failures whose last ten physical skills or more were `closeGripper`.
     let mut jams = 0;
+    let task = if std::env::var_os("NOSLIP").is_some() {
+        Task::PickAndPlaceNoSlip
+    } else {
+        Task::PickAndPlace
+    };
+    let trace: Option<u64> = std::env::var("TRACE").ok().and_then(|v| v.parse().ok());
     for seed in 0..seeds {
-        let task = if std::env::var_os("NOSLIP").is_some() {
-            Task::PickAndPlaceNoSlip
-        } else {
-            Task::PickAndPlace
-        };
         let mut f = Fetch::new(task);
         f.set_recording(true);
         regusc::domain::Domain::reset_seed(&mut f, seed);
@@ -52,11 +55,8 @@ fn main() {
         successes += u64::from(o.reward >= 1.0 - 1e-9);
         steps += o.steps;
         let frames = f.frames();
-        if std::env::var("TRACE")
-            .ok()
-            .and_then(|v| v.parse::<u64>().ok())
-            == Some(seed)
-        {
+        let in_air = frames[0].goal.z > TABLE_GOAL_Z + 1e-3;
+        if trace == Some(seed) {
             for fr in frames {
                 let r = fr.block_rotation;
                 println!(
@@ -78,18 +78,10 @@ fn main() {
             let last = frames.last().expect("a frame");
             let goal = &frames[0].goal;
             let [w, x, y, z] = last.block_rotation;
-            let q = regusc::domains::fetch::sim::V3::new(x, y, z);
+            let q = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
             // The cube's axes in the world: the tilt is the least angle of one to the vertical,
-            // the yaw that axis' neighbour's heading modulo 90°.
-            let rot = |v: [f64; 3]| {
-                let v = regusc::domains::fetch::sim::V3::new(v[0], v[1], v[2]);
-                v + 2.0 * q.cross(&(q.cross(&v) + w * v))
-            };
-            let axes = [
-                rot([1.0, 0.0, 0.0]),
-                rot([0.0, 1.0, 0.0]),
-                rot([0.0, 0.0, 1.0]),
-            ];
+            // the yaw a horizontal one's heading modulo 90°.
+            let axes = [V3::x(), V3::y(), V3::z()].map(|a| q * a);
             let up = axes.iter().map(|a| a.z.abs()).fold(0.0, f64::max);
             let tilt = up.min(1.0).acos().to_degrees();
             let flat = axes
@@ -100,18 +92,14 @@ fn main() {
             println!("rotation seed {seed}: tilt {tilt:.1} yaw {yaw:.1}");
             println!(
                 "failure seed {seed}: goal {} ({:.3}, {:.3}, {:.3}), block at end ({:.3}, {:.3}, {:.3}){}, {} skills, {} slips",
-                if goal.z > TABLE_GOAL_Z + 1e-3 { "air" } else { "table" },
+                if in_air { "air" } else { "table" },
                 goal.x, goal.y, goal.z, last.block.x, last.block.y, last.block.z,
                 if last.block.z < 0.3 { " on the floor" } else { "" },
                 o.steps,
                 frames.iter().filter(|f| f.slipped).count()
             );
         }
-        let c = if frames[0].goal.z > TABLE_GOAL_Z + 1e-3 {
-            &mut air
-        } else {
-            &mut table
-        };
+        let c = if in_air { &mut air } else { &mut table };
         // Every skill is a frame, idle included, as the reference counts `steps`.
         let mut pending: Option<u64> = None;
         let (mut holding, mut slip_since_grasp) = (false, false);
@@ -165,7 +153,7 @@ fn main() {
         drops_after_slip as f64 / seeds as f64
     );
     println!("failures ending in 10 or more closeGripper: {jams}");
-    println!("| goal | slips | lost in the slip's step | lost later (skills later: count) | re-grasped | episode ended first |");
+    println!("| goal | slips | lost in the slip's step | lost later (skills later: count) | re-grasped | unresolved (another slip or the end came first) |");
     println!("|---|---:|---:|---|---:|---:|");
     for (name, c) in [("table", &table), ("air", &air)] {
         let pct = |n: u64| 100.0 * n as f64 / c.slips.max(1) as f64;

@@ -339,7 +339,7 @@ impl Scene {
     }
 
     /// Put the block at rest at `centre`, turned by `yaw` radians about the vertical (for
-    /// experiments such as `examples/fetch_squeeze.rs` and the tests).
+    /// experiments such as the squeeze test in `tests.rs`, `bench/fetch/squeeze.py`'s twin).
     pub fn place_block(&mut self, centre: V3, yaw: f64) {
         if let Some(b) = self.phys.bodies.get_mut(self.block) {
             let rotation = Rotation::from_rotation_z(yaw as f32);
