@@ -59,6 +59,15 @@
 //!     the end): 0.43, 2.59, 0.01, 0.55 — every one-skill loop crashes or earns nothing, so the
 //!     search settles on programs that only slow down. Neither was kept.
 //!   - `--branch-before-ifs` (the artifact's case 1): 5.73, 3.59, 4.28, 3.85.
+//! - Measured and left off (2026-12-22), which shows the completer's reach, not the ranking, is
+//!   what stops it: selection over every complete program the search saw (`--elite 512`, seed
+//!   0) picks the same program (6.85 on the selection seeds, 5.67 held out), and so does 1.5·10⁶
+//!   steps (28 rollouts, 11,879 programs, `--elite 256`): no program the completer reaches does
+//!   better on the 200 dense selection seeds. Search seeds all at density 1.0 (so that the seed
+//!   whose run infers the conditions meets a blocked front early) give worse programs: held-out
+//!   3.7 and 4.2 (seed 0; 6 and 20 seeds), 4.4 (seed 1). Several found programs end early
+//!   (`while (frontIsClear())`): stopping before a crash keeps the reward so far, so such a
+//!   program is often among the best on sparse seeds.
 
 use super::{Highway, Task};
 use crate::domain::Domain;
