@@ -42,6 +42,7 @@ const OPTIONS: &[&str] = &[
     "branch_before_ifs",
     "branch_loops",
     "merge_after_branch",
+    "branch_else",
     "survive",
     "max_memory",
     "enough",
@@ -355,6 +356,7 @@ fn apply(
                 cfg.enough = Some(r);
             }
             "merge_after_branch" => p.merge_after_branch = get(&key, &v, b)?,
+            "branch_else" => p.branch_else = get(&key, &v, b)?,
             "survive" => p.survive = get(&key, &v, b)?,
             "max_memory" => {
                 let bytes: u64 = get(&key, &v, "a number of bytes")?;

@@ -166,6 +166,11 @@ pub struct SynthArgs {
     /// false; true for fetch).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub merge_after_branch: Option<bool>,
+    /// ACTION-LAZYBRANCH also turns the call into `if (ℓ) { a } else { call }`, so that the new
+    /// state gets another skill instead of the call (not the paper's rule; default false, true
+    /// for highway)
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub branch_else: Option<bool>,
     /// Maximizing: a program must drive until its fuel is spent on every search seed; one that
     /// crashes (or ends early) on any of them is dropped, as in the artifact's highway search,
     /// instead of the crash counting as that seed's reward (default false).
@@ -477,6 +482,9 @@ where
     }
     if let Some(on) = a.merge_after_branch {
         params.merge_after_branch = on;
+    }
+    if let Some(on) = a.branch_else {
+        params.branch_else = on;
     }
     if let Some(on) = a.survive {
         params.survive = on;

@@ -137,6 +137,10 @@ pub struct Params {
     /// the hidden copies of the merged call the artifact's case 2 leaves at the end of both sides
     /// of an `IF … ELSE`. Off by default (measured on Fetch only).
     pub merge_after_branch: bool,
+    /// ACTION-LAZYBRANCH also opens `if (ℓ) { a } else { c }` in place of the call `c`
+    /// ([`rules::action_lazybranch_else`]): the new state gets `a` instead of `c`. Not the
+    /// paper's rule; on for highway, whose policies are one decision per second.
+    pub branch_else: bool,
     /// A sub-goal counts only where a statement outside every loop reaches it, so that the
     /// program's parts run one after the other, as the paper's doorKey program does (a loop that
     /// reached it would go on where the next part should begin). Off: the artifact's way.
@@ -205,6 +209,7 @@ impl Default for Params {
             branch_before_ifs: false,
             branch_shape: rules::Shape::Plain,
             merge_after_branch: false,
+            branch_else: false,
             keep_loop_exits: false,
             maximize: false,
             survive: false,
@@ -1324,6 +1329,11 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             &actions,
             self.params.branch_shape,
         ));
+        if self.params.branch_else {
+            out.extend(rules::action_lazybranch_else(
+                prog, path, state, n, &actions,
+            ));
+        }
         out
     }
 }

@@ -181,6 +181,50 @@ pub fn action_lazybranch_at(
     out
 }
 
+/// ACTION-LAZYBRANCH's `else` form (not the paper's rule, `Params::branch_else`): the call at
+/// `path` becomes `if (ℓ) { a } else { c }` for every literal ℓ of [`branch_literals`] and every
+/// action `a` of `actions` other than the call's own, so that the new state gets another skill
+/// *instead of* the call. The paper's branch goes before the call and falls through to it, so a
+/// branch can skip the call only through a merge point after it (IF-MERGE); a loop body that is
+/// one decision (a reactive policy: highway's "if the front is blocked, brake, else ...") has
+/// none. The branch is closed: each side is one call, and later breakpoints grow either side.
+pub fn action_lazybranch_else(
+    prog: &[Stmt],
+    path: &Path,
+    state: u64,
+    n: usize,
+    actions: &[u16],
+) -> Vec<Vec<Stmt>> {
+    let mut base = prog.to_vec();
+    let Some(
+        call @ Stmt::Act {
+            action: at, pre, ..
+        },
+    ) = prog::stmt_at(&mut base, path).cloned()
+    else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for lit in branch_literals(pre, state, n) {
+        for &a in actions.iter().filter(|&&a| a != at) {
+            let mut child = prog.to_vec();
+            if let Some(slot) = prog::stmt_at(&mut child, path) {
+                *slot = Stmt::If {
+                    cond: lit,
+                    then: vec![Stmt::Act {
+                        action: a,
+                        pre: Abs::BOTTOM,
+                        post: Abs::BOTTOM,
+                    }],
+                    otherwise: vec![call.clone()],
+                };
+                out.push(child);
+            }
+        }
+    }
+    out
+}
+
 /// IF-ERASE: a branch before the call at `path` that would start with the same call is no branch
 /// at all; the call's precondition is widened to admit `state` instead.
 pub fn if_erase(prog: &[Stmt], path: &Path, state: u64, n: usize) -> Option<Vec<Stmt>> {

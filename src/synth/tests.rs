@@ -2,7 +2,7 @@
 //! hero in the bottom-left corner facing east, and the partial programs of the figures.
 
 use super::exec::{self, Mode, Stop, Table};
-use super::prog::{Abs, HoleKind, Lit, Stmt};
+use super::prog::{self, Abs, HoleKind, Lit, Stmt};
 use super::rules;
 use super::Vocabulary;
 use crate::domain::Domain;
@@ -156,6 +156,42 @@ fn action_lazybranch_inserts_an_if_before_the_call_fig_13() {
         put,
         "while (not present(marker)) {\nif (not frontIsClear()) {\nput(marker);\n??\n}\nmove();\n}\n??\n"
     );
+}
+
+/// The `else` form (`Params::branch_else`) puts the other skill in place of the call: the
+/// state the call's precondition does not admit runs it instead, the others still run the
+/// call with its conditions.
+#[test]
+fn action_lazybranch_else_replaces_the_call_with_a_decision() {
+    let v = vocab();
+    let mut p = fig11(&v);
+    let Stop::Breakpoint { path, state } = run(&v, &mut p).stop else {
+        panic!("no breakpoint")
+    };
+    let n = v.instances.len();
+    let all: Vec<u16> = (0..v.actions.len() as u16).collect();
+    let children = rules::action_lazybranch_else(&p, &path, state, n, &all);
+    assert_eq!(children.len(), v.actions.len() - 1);
+    let put = children
+        .iter()
+        .map(|c| source(&v, c, false))
+        .find(|s| s.contains("put(marker)"))
+        .expect("a branch that puts");
+    assert_eq!(
+        put,
+        "while (not present(marker)) {\nif (not frontIsClear()) {\nput(marker);\n} else {\nmove();\n}\n}\n??\n"
+    );
+    // The call keeps what it learnt: its conditions move with it into the `else`.
+    let (pre, _) = move_conditions(&p);
+    let moved = children.iter().all(|c| {
+        let mut c = c.clone();
+        matches!(
+            prog::stmt_at(&mut c, &path),
+            Some(Stmt::If { otherwise, .. })
+                if matches!(otherwise.as_slice(), [Stmt::Act { pre: q, .. }] if *q == pre)
+        )
+    });
+    assert!(moved);
 }
 
 #[test]

@@ -8,6 +8,19 @@
 //!   at density 0.2 when `s / 1000` is even and at 1.0 when it is odd (with `--seed 0`, the seeds
 //!   `1000·k` alternate).
 //! - Loops may run on `true` (the artifact's `WHILE(all_true)`).
+//! - Not the paper's rule: ACTION-LAZYBRANCH also opens `if (ℓ) { a } else { c }` in place of
+//!   the call `c` (`Params::branch_else`), besides the paper's `if (ℓ) { a; ?? }` before it. A
+//!   driving policy is one decision a second, and the paper's branch falls through to the call
+//!   unless a merge point follows (the artifact's program has one: the `idle()` after its `if`s).
+//!   Every measurement below the next paragraph was taken without it; with it, search seeds 0..9
+//!   give held-out dense means (100000..101000) of 11.15, 1.38, 11.36, 11.36, 3.21, 10.95, 10.44,
+//!   10.57, 12.30 and 9.03 (8 of 10 above the artifact program's 8.84; mean 9.2 against 4.5), in
+//!   6–9 s each. Seed 0's program is the artifact's core policy (right lane free: go right; else
+//!   front free: speed up; else go left, braking first when the left is blocked) without its open-loop
+//!   `slower(); slower(); laneLeft(); laneLeft(); laneRight()`: 11.15 dense and 24.84 sparse held out
+//!   against the artifact program's 8.84 and 21.45. Seeds 1 and 4 spend the budget on two or
+//!   six sketches whose best programs brake or weave; with `--max-env-steps 800000` (about 22 s)
+//!   they reach 8.62 and 4.62 (seeds 0 and 9: 11.41, 9.03).
 //! - λ 0.2, 80 pops per sketch, the tree's Cp 0.2, and the budget of 2·10⁵ environment steps.
 //! - One round: held-out validation measures the program (success: no crash); failing seeds do
 //!   not join the search (every program crashes somewhere in dense traffic).
@@ -99,6 +112,7 @@ pub fn config(_task: Task) -> Config {
     c.params.pops = 80;
     c.params.pops_multi_loop = 80;
     c.params.elite = 32;
+    c.params.branch_else = true;
     c.select = 200;
     c
 }
