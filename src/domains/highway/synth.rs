@@ -17,10 +17,11 @@
 //!   10.57, 12.30 and 9.03 (8 of 10 above the artifact program's 8.84; mean 9.2 against 4.5), in
 //!   6–9 s each. Seed 0's program is the artifact's core policy (right lane free: go right; else
 //!   front free: speed up; else go left, braking first when the left is blocked) without its open-loop
-//!   `slower(); slower(); laneLeft(); laneLeft(); laneRight()`: 11.15 dense and 24.84 sparse held out
-//!   against the artifact program's 8.84 and 21.45. Seeds 1 and 4 spend the budget on two or
-//!   six sketches whose best programs brake or weave; with `--max-env-steps 800000` (about 22 s)
-//!   they reach 8.62 and 4.62 (seeds 0 and 9: 11.41, 9.03).
+//!   `slower(); slower(); laneLeft(); laneLeft(); laneRight()`: 11.15 dense and 24.84 sparse
+//!   held out against the artifact program's 8.84 and 21.39 (standard errors 0.3 and 0.1–0.2).
+//!   Seeds 1 and 4 spend the budget on two or six sketches whose best programs brake or weave;
+//!   with `--max-env-steps 800000` (about 22 s) they reach 8.62 and 4.62 (seeds 0 and 9: 11.41,
+//!   9.03).
 //! - λ 0.2, 80 pops per sketch, the tree's Cp 0.2, and the budget of 2·10⁵ environment steps.
 //! - One round: held-out validation measures the program (success: no crash); failing seeds do
 //!   not join the search (every program crashes somewhere in dense traffic).
