@@ -93,6 +93,12 @@ where
         self.reset_seed(seed);
     }
 
+    /// Other tasks a program synthesized for `task` is also validated on, on the same held-out
+    /// seeds (highway: the other density, as the search mixes both).
+    fn companions(_task: Self::Task) -> Vec<Self::Task> {
+        Vec::new()
+    }
+
     /// The synthesizer's settings for a task (the artifact's, where it has them).
     fn synth_config(_task: Self::Task) -> crate::synth::Config {
         crate::synth::Config::default()

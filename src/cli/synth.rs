@@ -624,6 +624,19 @@ where
     if show {
         errln!();
     }
+    let mut result = result;
+    if let Some(source) = result.source.clone().filter(|_| cfg.holdout > 0) {
+        let seeds = cfg.holdout_start..cfg.holdout_start + cfg.holdout;
+        for other in D::companions(task) {
+            result.companions.push(companion::<D>(
+                info.name,
+                &source,
+                other,
+                body,
+                seeds.clone(),
+            ));
+        }
+    }
     let mut text = program_text(
         &a.env,
         a.seed,
@@ -731,6 +744,12 @@ where
                         "success_rate": l.success_rate,
                     })),
                 })),
+                "companions": result.companions.iter().map(|c| json!({
+                    "task": c.task,
+                    "seeds": format!("{}..{}", c.seeds.start, c.seeds.end),
+                    "mean_reward": c.mean_reward,
+                    "success_rate": c.success_rate,
+                })).collect::<Vec<_>>(),
                 "wall_seconds": result.elapsed.as_secs_f64(),
                 "programs_evaluated": result.counters.programs,
                 "environment_steps": result.counters.env_steps,
@@ -887,6 +906,49 @@ pub(super) fn interrupt_flag() -> Arc<AtomicBool> {
     flag
 }
 
+/// `source` on the held-out `seeds` of `task`, a companion of the searched task
+/// ([`Env::companions`]): its mean reward and the share of episodes not ended by the domain's
+/// failure.
+fn companion<D: Env + Sync>(
+    env: &str,
+    source: &str,
+    task: D::Task,
+    body: Overrides,
+    seeds: std::ops::Range<u64>,
+) -> synth::Companion
+where
+    D::State: Clone + Send + Sync,
+{
+    use rayon::prelude::*;
+    let mut session = Session::with_env(env);
+    let id = session.add_source("<synthesized>", source);
+    let runs: Vec<(f64, bool)> = match session.compile(id).program {
+        None => Vec::new(),
+        Some(program) => seeds
+            .clone()
+            .into_par_iter()
+            .map_init(
+                || new_env::<D>(task, body),
+                |d, seed| {
+                    d.synth_reset(seed);
+                    let o = crate::eval::run(&program, d, crate::eval::Limits::default());
+                    (
+                        o.reward,
+                        o.terminated_by != crate::domain::Termination::Failure,
+                    )
+                },
+            )
+            .collect(),
+    };
+    let n = runs.len().max(1) as f64;
+    synth::Companion {
+        task: D::task_name(task).to_string(),
+        seeds,
+        mean_reward: runs.iter().map(|r| r.0).sum::<f64>() / n,
+        success_rate: runs.iter().filter(|r| r.1).count() as f64 / n,
+    }
+}
+
 /// The program with a header that says how it was found (`regusc synth --env ENV --task TASK
 /// --seed SEED`) and how well it does.
 pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: bool) -> String {
@@ -944,6 +1006,16 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
                 v.mean_reward,
                 v.success_rate * 100.0
             ));
+            for c in &r.companions {
+                header.push(format!(
+                    "// Held-out seeds {}..{} of {}: mean reward {:.3}, no crash (nor other failure) on {:.1}%.",
+                    c.seeds.start,
+                    c.seeds.end,
+                    c.task,
+                    c.mean_reward,
+                    c.success_rate * 100.0
+                ));
+            }
         }
         (Some(_), Some(v)) => {
             header.push(format!("// Reward 1 on the search seeds {seeds}{checks}."));

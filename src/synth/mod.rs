@@ -413,6 +413,20 @@ pub struct Synthesis {
     /// Why a checkpoint could not be written (the first failure), when one could not.
     #[serde(skip)]
     pub checkpoint_error: Option<String>,
+    /// The program on the held-out seeds of the domain's other tasks it is also meant for
+    /// (highway: the other density), filled in by the command line.
+    #[serde(default)]
+    pub companions: Vec<Companion>,
+}
+
+/// A found program's held-out figures on another task than the one searched ([`Synthesis`]).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct Companion {
+    pub task: String,
+    pub seeds: std::ops::Range<u64>,
+    pub mean_reward: f64,
+    /// Episodes that did not end in the domain's failure (highway: a crash).
+    pub success_rate: f64,
 }
 
 /// One sketch the search completed (a rollout), and what its completion reached.
@@ -736,6 +750,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
         rollout_log: Vec::new(),
         round_log: Vec::new(),
         checkpoint_error: None,
+        companions: Vec::new(),
     };
     let names = vocab.names();
     let establishes = vocab.establishes();

@@ -640,6 +640,29 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
         .as_f64()
         .expect("mean");
     assert!((m - chosen).abs() < 1e-9, "{m} vs {chosen}");
+    // Validated on the other density's held-out seeds too, as `eval` runs them.
+    let c = &v["companions"][0];
+    assert_eq!(c["task"], "highwaySparse");
+    assert_eq!(c["seeds"], "100000..100100");
+    let out = regusc(&[
+        "eval",
+        &file,
+        "--env",
+        "highway",
+        "--task",
+        "highwaySparse",
+        "--seeds",
+        "100000..100100",
+        "--format",
+        "json",
+    ]);
+    let sparse: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+    let (a, b) = (c["mean_reward"].as_f64(), sparse["mean_reward"].as_f64());
+    assert!(
+        (a.expect("mean") - b.expect("mean")).abs() < 1e-9,
+        "{a:?} vs {b:?}"
+    );
+    assert!(program.contains("// Held-out seeds 100000..100100 of highwaySparse: mean reward"));
     let e = eval("100000..100100");
     // The same runs, summed in another order.
     let (a, b) = (

@@ -47,6 +47,12 @@ impl Env for highway::Highway {
     fn synth_start(task: highway::Task, seed: u64) -> Self {
         highway::synth::start(task, seed)
     }
+    fn companions(task: highway::Task) -> Vec<highway::Task> {
+        highway::Task::ALL
+            .into_iter()
+            .filter(|&t| t != task)
+            .collect()
+    }
     fn synth_config(task: highway::Task) -> crate::synth::Config {
         highway::synth::config(task)
     }
