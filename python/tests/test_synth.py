@@ -143,7 +143,7 @@ def test_selection_and_horizon_options():
     assert sel["mean_reward"] >= sel["first_mean_reward"]
     assert f"{sel['mean_reward']:.3f}" in chosen.source
     assert chosen.to_dict()["selection"]["rank"] == sel["rank"]
-    staged = regusc.synth(**base, horizons=[10, 20], elite=4, branch_before_ifs=True)
+    staged = regusc.synth(**base, horizons=[10, 20], elite=4, branch_before_ifs=True, branch_else=False)
     assert staged.programs_evaluated > 0
     with pytest.raises(ValueError):
         regusc.synth(**base, horizons=[0])
