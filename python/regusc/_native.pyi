@@ -139,6 +139,14 @@ class _Selection(TypedDict):
     mean_reward: float
     first_mean_reward: float
 
+class _Companion(TypedDict):
+    # The program on the held-out seeds of another task it is also meant for (highway: the
+    # other density); success is no failure (no crash).
+    task: str
+    seeds: range
+    mean_reward: float
+    success_rate: float
+
 class _CurvePoint(TypedDict):
     round: int
     rollouts: int
@@ -171,6 +179,8 @@ class SynthResult:
     def selection(self) -> _Selection | None: ...
     @property
     def holdout(self) -> _Holdout | None: ...
+    @property
+    def companions(self) -> list[_Companion]: ...
     @property
     def success_rate(self) -> float | None: ...
     @property

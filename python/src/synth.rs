@@ -143,6 +143,28 @@ impl SynthResult {
         }
         Ok(Some(d))
     }
+    /// The program on the held-out seeds of the domain's other tasks it is also meant for
+    /// (highway: the other density): one dict each, `task`, `seeds`, `mean_reward` and
+    /// `success_rate` (no failure).
+    #[getter]
+    fn companions<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.r
+            .companions
+            .iter()
+            .map(|c| {
+                let d = PyDict::new(py);
+                d.set_item("task", &c.task)?;
+                d.set_item(
+                    "seeds",
+                    PyRange::new(py, c.seeds.start as isize, c.seeds.end as isize)?,
+                )?;
+                d.set_item("mean_reward", c.mean_reward)?;
+                d.set_item("success_rate", c.success_rate)?;
+                Ok(d)
+            })
+            .collect()
+    }
+
     /// Maximizing searches (highway): how the result was chosen among the search's best complete
     /// programs (`seeds` a `range`, `counted`, `candidates`, `rank` on the search seeds, the
     /// chosen one's `mean_reward` there and the `first_mean_reward` of the best on the search
@@ -231,6 +253,7 @@ impl SynthResult {
         d.set_item("search_reward", self.r.search_reward)?;
         d.set_item("selection", self.selection(py)?)?;
         d.set_item("holdout", self.holdout(py)?)?;
+        d.set_item("companions", self.companions(py)?)?;
         d.set_item("wall_seconds", self.wall_seconds())?;
         d.set_item("programs_evaluated", self.r.counters.programs)?;
         d.set_item("environment_steps", self.r.counters.env_steps)?;
@@ -468,7 +491,7 @@ where
         )
     };
     let mut curve = Vec::new();
-    let (result, signal) = py.detach(|| {
+    let (mut result, signal) = py.detach(|| {
         let search = || {
             let mut progress = |p: &search::Progress| {
                 curve.push(Point {
@@ -488,6 +511,15 @@ where
             }
         };
         crate::watch(search, &cancel)
+    });
+    py.detach(|| {
+        regusc::cli::validate_companions::<D>(
+            &mut result,
+            info.name,
+            task,
+            regusc::cli::Overrides::default(),
+            &cfg,
+        )
     });
     let source = regusc::cli::program_text(
         info.name,

@@ -143,6 +143,15 @@ def test_selection_and_horizon_options():
     assert sel["mean_reward"] >= sel["first_mean_reward"]
     assert f"{sel['mean_reward']:.3f}" in chosen.source
     assert chosen.to_dict()["selection"]["rank"] == sel["rank"]
+    # Also validated on the other density's held-out seeds, as `eval` runs them there.
+    (other,) = chosen.companions
+    assert other["task"] == "highwaySparse" and other["seeds"] == range(100_000, 100_050)
+    sparse = regusc.compile(chosen.source, env="highway").eval(
+        task="highwaySparse", seeds=range(100_000, 100_050)
+    )
+    assert other["mean_reward"] == pytest.approx(sparse.mean_reward)
+    assert "of highwaySparse: mean reward" in chosen.source
+    assert chosen.to_dict()["companions"][0]["task"] == "highwaySparse"
     staged = regusc.synth(**base, horizons=[10, 20], elite=4, branch_before_ifs=True, branch_else=False)
     assert staged.programs_evaluated > 0
     with pytest.raises(ValueError):

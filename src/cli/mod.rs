@@ -42,7 +42,8 @@ mod synth;
 mod world;
 
 /// The header `regusc synth` writes above a synthesized program (for the Python bindings too).
-pub use synth::program_text;
+pub use run::Overrides;
+pub use synth::{program_text, validate_companions};
 
 use crate::diag::{ColorChoice, Diagnostic};
 use clap::{Parser, Subcommand, ValueEnum};

@@ -219,7 +219,7 @@ where
 
 /// What `--body` and `--fuel` ask of every episode.
 #[derive(Clone, Copy, Debug, Default)]
-pub(super) struct Overrides {
+pub struct Overrides {
     pub body: Option<&'static str>,
     pub fuel: Option<u64>,
 }

@@ -625,18 +625,7 @@ where
         errln!();
     }
     let mut result = result;
-    if let Some(source) = result.source.clone().filter(|_| cfg.holdout > 0) {
-        let seeds = cfg.holdout_start..cfg.holdout_start + cfg.holdout;
-        for other in D::companions(task) {
-            result.companions.push(companion::<D>(
-                info.name,
-                &source,
-                other,
-                body,
-                seeds.clone(),
-            ));
-        }
-    }
+    validate_companions::<D>(&mut result, info.name, task, body, &cfg);
     let mut text = program_text(
         &a.env,
         a.seed,
@@ -904,6 +893,28 @@ pub(super) fn interrupt_flag() -> Arc<AtomicBool> {
         }
     });
     flag
+}
+
+/// A found program on the held-out seeds of every companion of `task` ([`Env::companions`]),
+/// into `result.companions` (the Python module calls it too).
+pub fn validate_companions<D: Env + Sync>(
+    result: &mut Synthesis,
+    env: &str,
+    task: D::Task,
+    body: Overrides,
+    cfg: &Config,
+) where
+    D::State: Clone + Send + Sync,
+{
+    let Some(source) = result.source.clone().filter(|_| cfg.holdout > 0) else {
+        return;
+    };
+    let seeds = cfg.holdout_start..cfg.holdout_start + cfg.holdout;
+    for other in D::companions(task) {
+        result
+            .companions
+            .push(companion::<D>(env, &source, other, body, seeds.clone()));
+    }
 }
 
 /// `source` on the held-out `seeds` of `task`, a companion of the searched task
