@@ -43,6 +43,7 @@ const OPTIONS: &[&str] = &[
     "branch_loops",
     "merge_after_branch",
     "branch_else",
+    "drive_to_fuel",
     "survive",
     "max_memory",
     "enough",
@@ -380,6 +381,7 @@ fn apply(
             }
             "merge_after_branch" => p.merge_after_branch = get(&key, &v, b)?,
             "branch_else" => p.branch_else = get(&key, &v, b)?,
+            "drive_to_fuel" => p.drive_to_fuel = get(&key, &v, b)?,
             "survive" => p.survive = get(&key, &v, b)?,
             "max_memory" => {
                 let bytes: u64 = get(&key, &v, "a number of bytes")?;

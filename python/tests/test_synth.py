@@ -128,7 +128,8 @@ def test_annotations_are_widened_by_default_so_they_hold_on_unseen_seeds():
 
 
 def test_selection_and_horizon_options():
-    base = dict(env="highway", task="highway", max_env_steps=20000, holdout=50)
+    # So small a budget finds no program that drives the whole fuel on every seed.
+    base = dict(env="highway", task="highway", max_env_steps=20000, holdout=50, drive_to_fuel=False)
     chosen = regusc.synth(**base)
     artifact = regusc.synth(**base, select=0)
     # The same search either way; selection only picks among its best programs afterwards.

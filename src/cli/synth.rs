@@ -171,6 +171,11 @@ pub struct SynthArgs {
     /// for highway)
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub branch_else: Option<bool>,
+    /// Maximizing: a program that ends before its fuel is spent (not by a crash) on a search
+    /// seed is dropped, the artifact's rule for an ending without `--survive`'s for a crash
+    /// (default true for highway, false otherwise)
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub drive_to_fuel: Option<bool>,
     /// Maximizing: a program must drive until its fuel is spent on every search seed; one that
     /// crashes (or ends early) on any of them is dropped, as in the artifact's highway search,
     /// instead of the crash counting as that seed's reward (default false).
@@ -485,6 +490,9 @@ where
     }
     if let Some(on) = a.branch_else {
         params.branch_else = on;
+    }
+    if let Some(on) = a.drive_to_fuel {
+        params.drive_to_fuel = on;
     }
     if let Some(on) = a.survive {
         params.survive = on;

@@ -165,6 +165,12 @@ pub struct Params {
     /// reward. The search then maximizes the mean reward among programs that survive every
     /// search seed. Off: a crash is only a low reward.
     pub survive: bool,
+    /// Maximizing: a program that ends before its fuel is spent on a search seed (not by a
+    /// crash: by running off its end or out of a loop) is dropped, the artifact's rule for an
+    /// ending (`eval_program` keeps only programs out of fuel), without `survive`'s for a crash.
+    /// A program that stops driving in front of a blocked lane keeps the reward so far and
+    /// never crashes there; on for highway.
+    pub drive_to_fuel: bool,
     /// Maximizing: how many of the best complete programs to keep for selection (see [`Elite`]).
     pub elite: usize,
     /// Maximizing with check seeds (`synth::Config::checks`): how many of a completion's best
@@ -213,6 +219,7 @@ impl Default for Params {
             keep_loop_exits: false,
             maximize: false,
             survive: false,
+            drive_to_fuel: false,
             elite: 0,
             screen: 0,
             cached_runs: 20_000,
@@ -860,6 +867,18 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
     }
 
     /// A run that reached a sub-goal inside a loop, where that does not count.
+    /// Whether a finished run drops its program: with `survive`, any end but the fuel's; with
+    /// `drive_to_fuel`, any end but the fuel's or a failure's (a crash still counts, as a low
+    /// reward).
+    fn ends_early(&self, stop: &Stop) -> bool {
+        match stop {
+            Stop::Done(Termination::Fuel) => false,
+            Stop::Done(Termination::Failure) => self.params.survive,
+            Stop::Done(_) => self.params.survive || self.params.drive_to_fuel,
+            _ => false,
+        }
+    }
+
     fn misplaced(&self, run: &exec::Run) -> bool {
         self.params.subgoal_top_level
             && !self.last
@@ -894,7 +913,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             let mut d = self.starts[i].clone();
             let run = exec::run(&mut done, &mut d, self.env.table, Mode::Forced);
             self.counters.env_steps += run.skills;
-            if self.params.survive && !matches!(run.stop, Stop::Done(Termination::Fuel)) {
+            if self.ends_early(&run.stop) {
                 return;
             }
             total += run.reward;
@@ -1030,9 +1049,8 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             let survive = self.horizon.is_some();
             let maximize = self.params.maximize || survive;
             let mut survived = !matches!(run.stop, Stop::Done(t) if t != Termination::Fuel);
-            let must_survive = self.params.survive;
             let reached = match &run.stop {
-                Stop::Done(t) if must_survive && *t != Termination::Fuel => return Verdict::Fail,
+                Stop::Done(_) if self.ends_early(&run.stop) => return Verdict::Fail,
                 Stop::Done(_) if maximize => true,
                 Stop::Done(Termination::Failure) => return Verdict::Fail,
                 Stop::Done(_) if run.reward < goal => return Verdict::Fail,
@@ -1088,9 +1106,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     return Verdict::Fail;
                 }
                 match r.stop {
-                    Stop::Done(t) if must_survive && t != Termination::Fuel => {
-                        return Verdict::Fail
-                    }
+                    Stop::Done(_) if self.ends_early(&r.stop) => return Verdict::Fail,
                     Stop::Done(_) if maximize => {}
                     Stop::Done(Termination::Failure) => return Verdict::Fail,
                     Stop::Done(_) if r.reward < goal => return Verdict::Fail,

@@ -580,6 +580,9 @@ fn the_highway_search_keeps_the_best_program_and_reports_its_real_figures() {
             "highway",
             "--max-env-steps",
             "20000",
+            // So small a budget finds no program that drives the whole fuel on every seed.
+            "--drive-to-fuel",
+            "false",
             "--holdout",
             "100",
             "--threads",
@@ -702,6 +705,9 @@ fn a_screened_highway_search_ranks_its_best_programs_on_the_check_seeds_too() {
             "highway",
             "--max-env-steps",
             "20000",
+            // So small a budget finds no program that drives the whole fuel on every seed.
+            "--drive-to-fuel",
+            "false",
             "--holdout",
             "20",
             "--select",

@@ -12,7 +12,8 @@
 //!   the call `c` (`Params::branch_else`), besides the paper's `if (ℓ) { a; ?? }` before it. A
 //!   driving policy is one decision a second, and the paper's branch falls through to the call
 //!   unless a merge point follows (the artifact's program has one: the `idle()` after its `if`s).
-//!   Every measurement below the next paragraph was taken without it; with it, search seeds 0..9
+//!   Every measurement below the next paragraph was taken without it; with it (and before
+//!   `drive_to_fuel`, next), search seeds 0..9
 //!   give held-out dense means (100000..101000) of 11.15, 1.38, 11.36, 11.36, 3.21, 10.95, 10.44,
 //!   10.57, 12.30 and 9.03 (8 of 10 above the artifact program's 8.84; mean 9.2 against 4.5), in
 //!   6–9 s each. Seed 0's program is the artifact's core policy (right lane free: go right; else
@@ -22,6 +23,15 @@
 //!   Seeds 1 and 4 spend the budget on two or six sketches whose best programs brake or weave;
 //!   with `--max-env-steps 800000` (about 22 s) they reach 8.62 and 4.62 (seeds 0 and 9: 11.41,
 //!   9.03).
+//! - A program that ends before its fuel is spent on a search seed, other than by a crash, is
+//!   dropped (`Params::drive_to_fuel`): the artifact's rule for an ending (its `eval_program` keeps
+//!   only programs out of fuel), without its rule for a crash (`--survive`). Several programs
+//!   stopped driving in front of a blocked lane (`while (frontIsClear()) { ... }`), keeping the
+//!   reward so far and never crashing there: `--task highwaySparse`'s result was one (22.18 held
+//!   out, the whole fuel driven on 67% of the seeds). With it, held-out dense / sparse means for
+//!   `--task highway` search seeds 0..3: 12.30 / 24.91, 1.56 / 3.12, 11.36 / 24.87, 11.36 / 24.87
+//!   (seed 0 is the artifact's core policy with an `else` for each case); for `--task
+//!   highwaySparse`: 10.44 / 24.84, 0.05 / 2.38, 4.91 / 22.27, 3.62 / 24.95.
 //! - λ 0.2, 80 pops per sketch, the tree's Cp 0.2, and the budget of 2·10⁵ environment steps.
 //! - One round: held-out validation measures the program (success: no crash); failing seeds do
 //!   not join the search (every program crashes somewhere in dense traffic).
@@ -114,6 +124,7 @@ pub fn config(_task: Task) -> Config {
     c.params.pops_multi_loop = 80;
     c.params.elite = 32;
     c.params.branch_else = true;
+    c.params.drive_to_fuel = true;
     c.select = 200;
     c
 }
