@@ -29,8 +29,10 @@
 //!   stopped driving in front of a blocked lane (`while (frontIsClear()) { ... }`), keeping the
 //!   reward so far and never crashing there: `--task highwaySparse`'s result was one (22.18 held
 //!   out, the whole fuel driven on 67% of the seeds). With it, held-out dense / sparse means for
-//!   `--task highway` search seeds 0..3: 12.30 / 24.91, 1.56 / 3.12, 11.36 / 24.87, 11.36 / 24.87
-//!   (seed 0 is the artifact's core policy with an `else` for each case); for `--task
+//!   `--task highway` search seeds 0..9: 12.30 / 24.91, 1.56 / 3.12, 11.36 / 24.87, 11.36 / 24.87,
+//!   2.11 / 19.41, 10.95 / 24.87, 10.44 / 24.84, 10.57 / 24.86, 12.30 / 24.91, 9.03 / 24.83 (8 of
+//!   10 beat the artifact's program on both; dense mean 9.2; seed 0 is the artifact's core policy
+//!   with an `else` for each case); for `--task
 //!   highwaySparse`: 10.44 / 24.84, 0.05 / 2.38, 4.91 / 22.27, 3.62 / 24.95.
 //! - λ 0.2, 80 pops per sketch, the tree's Cp 0.2, and the budget of 2·10⁵ environment steps.
 //! - One round: held-out validation measures the program (success: no crash); failing seeds do
