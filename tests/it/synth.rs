@@ -962,6 +962,12 @@ fn survive_drops_every_program_that_crashes_on_a_search_seed() {
             "10",
             "--select",
             "0",
+            // The paper's branches and endings: with highway's `else` branches and whole-fuel
+            // rule this small search finds a program that crashes on no search seed either way.
+            "--branch-else",
+            "false",
+            "--drive-to-fuel",
+            "false",
             "--format",
             "json",
         ];
