@@ -139,13 +139,10 @@ class _Selection(TypedDict):
     mean_reward: float
     first_mean_reward: float
 
-class _Companion(TypedDict):
+class _Companion(_Validation):
     # The program on the held-out seeds of another task it is also meant for (highway: the
-    # other density); success is no failure (no crash).
+    # other density), counted as `holdout` is (highway: success is no crash).
     task: str
-    seeds: range
-    mean_reward: float
-    success_rate: float
 
 class _CurvePoint(TypedDict):
     round: int

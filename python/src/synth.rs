@@ -81,6 +81,21 @@ pub struct SynthResult {
     curve: Vec<Point>,
 }
 
+/// Held-out figures as a dict: `seeds` a `range`, `counted`, `mean_reward`, `success_rate`,
+/// `first_failure`.
+fn figures<'py>(py: Python<'py>, v: &search::Validation) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item(
+        "seeds",
+        PyRange::new(py, v.seeds.start as isize, v.seeds.end as isize)?,
+    )?;
+    d.set_item("counted", v.counted)?;
+    d.set_item("mean_reward", v.mean_reward)?;
+    d.set_item("success_rate", v.success_rate)?;
+    d.set_item("first_failure", v.first_failure)?;
+    Ok(d)
+}
+
 #[pymethods]
 impl SynthResult {
     #[getter]
@@ -125,42 +140,24 @@ impl SynthResult {
         let Some(v) = &self.r.validation else {
             return Ok(None);
         };
-        let figures = |v: &search::Validation| -> PyResult<Bound<'py, PyDict>> {
-            let d = PyDict::new(py);
-            d.set_item(
-                "seeds",
-                PyRange::new(py, v.seeds.start as isize, v.seeds.end as isize)?,
-            )?;
-            d.set_item("counted", v.counted)?;
-            d.set_item("mean_reward", v.mean_reward)?;
-            d.set_item("success_rate", v.success_rate)?;
-            d.set_item("first_failure", v.first_failure)?;
-            Ok(d)
-        };
-        let d = figures(v)?;
+        let d = figures(py, v)?;
         match &v.larger {
-            Some(l) => d.set_item("larger", figures(l)?)?,
+            Some(l) => d.set_item("larger", figures(py, l)?)?,
             None => d.set_item("larger", py.None())?,
         }
         Ok(Some(d))
     }
     /// The program on the held-out seeds of the domain's other tasks it is also meant for
-    /// (highway: the other density): one dict each, `task`, `seeds`, `mean_reward` and
-    /// `success_rate` (no failure).
+    /// (highway: the other density): one dict each, `task` and the figures `holdout` has
+    /// (`seeds`, `counted`, `mean_reward`, `success_rate`, `first_failure`).
     #[getter]
     fn companions<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.r
             .companions
             .iter()
             .map(|c| {
-                let d = PyDict::new(py);
+                let d = figures(py, &c.figures)?;
                 d.set_item("task", &c.task)?;
-                d.set_item(
-                    "seeds",
-                    PyRange::new(py, c.seeds.start as isize, c.seeds.end as isize)?,
-                )?;
-                d.set_item("mean_reward", c.mean_reward)?;
-                d.set_item("success_rate", c.success_rate)?;
                 Ok(d)
             })
             .collect()

@@ -743,9 +743,9 @@ where
                 })),
                 "companions": result.companions.iter().map(|c| json!({
                     "task": c.task,
-                    "seeds": format!("{}..{}", c.seeds.start, c.seeds.end),
-                    "mean_reward": c.mean_reward,
-                    "success_rate": c.success_rate,
+                    "seeds": format!("{}..{}", c.figures.seeds.start, c.figures.seeds.end),
+                    "mean_reward": c.figures.mean_reward,
+                    "success_rate": c.figures.success_rate,
                 })).collect::<Vec<_>>(),
                 "wall_seconds": result.elapsed.as_secs_f64(),
                 "programs_evaluated": result.counters.programs,
@@ -926,8 +926,7 @@ pub fn validate_companions<D: Env + Sync>(
 }
 
 /// `source` on the held-out `seeds` of `task`, a companion of the searched task
-/// ([`Env::companions`]): its mean reward and the share of episodes not ended by the domain's
-/// failure.
+/// ([`Env::companions`]), run and counted as the searched task's held-out seeds are.
 fn companion<D: Env + Sync>(
     env: &str,
     source: &str,
@@ -938,33 +937,17 @@ fn companion<D: Env + Sync>(
 where
     D::State: Clone + Send + Sync,
 {
-    use rayon::prelude::*;
-    let mut session = Session::with_env(env);
-    let id = session.add_source("<synthesized>", source);
-    let runs: Vec<(f64, bool)> = match session.compile(id).program {
-        None => Vec::new(),
-        Some(program) => seeds
-            .clone()
-            .into_par_iter()
-            .map_init(
-                || new_env::<D>(task, body),
-                |d, seed| {
-                    d.synth_reset(seed);
-                    let o = crate::eval::run(&program, d, crate::eval::Limits::default());
-                    (
-                        o.reward,
-                        o.terminated_by != crate::domain::Termination::Failure,
-                    )
-                },
-            )
-            .collect(),
-    };
-    let n = runs.len().max(1) as f64;
+    let rewards = synth::validate_with(
+        Session::with_env(env),
+        source,
+        seeds.clone(),
+        &|| new_env::<D>(task, body),
+        &|d: &mut D, seed| d.synth_reset(seed),
+    );
+    let goal = new_env::<D>(task, body).goal_reward();
     synth::Companion {
         task: D::task_name(task).to_string(),
-        seeds,
-        mean_reward: runs.iter().map(|r| r.0).sum::<f64>() / n,
-        success_rate: runs.iter().filter(|r| r.1).count() as f64 / n,
+        figures: synth::held_out(rewards, seeds, goal),
     }
 }
 
@@ -1026,13 +1009,14 @@ pub fn program_text(env: &str, seed: u64, task: &str, r: &Synthesis, maximize: b
                 v.success_rate * 100.0
             ));
             for c in &r.companions {
+                let f = &c.figures;
                 header.push(format!(
                     "// Held-out seeds {}..{} of {}: mean reward {:.3}, no crash (nor other failure) on {:.1}%.",
-                    c.seeds.start,
-                    c.seeds.end,
+                    f.seeds.start,
+                    f.seeds.end,
                     c.task,
-                    c.mean_reward,
-                    c.success_rate * 100.0
+                    f.mean_reward,
+                    f.success_rate * 100.0
                 ));
             }
         }

@@ -866,7 +866,6 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         None
     }
 
-    /// A run that reached a sub-goal inside a loop, where that does not count.
     /// Whether a finished run drops its program: with `survive`, any end but the fuel's; with
     /// `drive_to_fuel`, any end but the fuel's or a failure's (a crash still counts, as a low
     /// reward).
@@ -879,6 +878,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         }
     }
 
+    /// A run that reached a sub-goal inside a loop, where that does not count.
     fn misplaced(&self, run: &exec::Run) -> bool {
         self.params.subgoal_top_level
             && !self.last

@@ -419,14 +419,12 @@ pub struct Synthesis {
     pub companions: Vec<Companion>,
 }
 
-/// A found program's held-out figures on another task than the one searched ([`Synthesis`]).
+/// A found program's held-out figures on another task than the one searched ([`Synthesis`]),
+/// counted as the searched task's are ([`held_out`]).
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Companion {
     pub task: String,
-    pub seeds: std::ops::Range<u64>,
-    pub mean_reward: f64,
-    /// Episodes that did not end in the domain's failure (highway: a crash).
-    pub success_rate: f64,
+    pub figures: Validation,
 }
 
 /// One sketch the search completed (a rollout), and what its completion reached.
@@ -1067,6 +1065,12 @@ fn select(
         first_mean_reward: means[0],
     };
     Some((selection, program, train))
+}
+
+/// Held-out figures of a program from its `rewards` on `seeds`: a run succeeds when it reaches
+/// `goal` (the domain's [`Domain::goal_reward`]; highway's 0: no crash).
+pub fn held_out(rewards: Vec<f64>, seeds: std::ops::Range<u64>, goal: f64) -> Validation {
+    validation(rewards, seeds, &[], goal)
 }
 
 /// Held-out figures of a program that reached the goal on `search_seeds`: its rewards on

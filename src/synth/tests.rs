@@ -125,13 +125,29 @@ fn an_unconditioned_action_admits_every_state() {
     assert!(matches!(r.stop, Stop::Done(_)), "{:?}", r.stop);
 }
 
+/// Fig. 11's loop run to its breakpoint (Fig. 12, right): the program with its inferred
+/// conditions, the call's path and the state there.
+fn fig11_breakpoint(v: &Vocabulary) -> (Vec<Stmt>, super::prog::Path, u64) {
+    let mut p = fig11(v);
+    let Stop::Breakpoint { path, state } = run(v, &mut p).stop else {
+        panic!("no breakpoint")
+    };
+    (p, path, state)
+}
+
+/// The one of `children` whose branch puts a marker, as source.
+fn branch_that_puts(v: &Vocabulary, children: &[Vec<Stmt>]) -> String {
+    children
+        .iter()
+        .map(|c| source(v, c, false))
+        .find(|s| s.contains("put(marker)"))
+        .expect("a branch that puts")
+}
+
 #[test]
 fn action_lazybranch_inserts_an_if_before_the_call_fig_13() {
     let v = vocab();
-    let mut p = fig11(&v);
-    let Stop::Breakpoint { path, state } = run(&v, &mut p).stop else {
-        panic!("no breakpoint")
-    };
+    let (p, path, state) = fig11_breakpoint(&v);
     let (pre, _) = move_conditions(&p);
     let n = v.instances.len();
     // The only literal that holds now and contradicts the precondition: `not frontIsClear()`.
@@ -147,11 +163,7 @@ fn action_lazybranch_inserts_an_if_before_the_call_fig_13() {
     let children = rules::action_lazybranch(&p, &path, state, n, &all, rules::Shape::Plain);
     // One child per skill other than `move` itself (that one is IF-ERASE).
     assert_eq!(children.len(), v.actions.len() - 1);
-    let put = children
-        .iter()
-        .map(|c| source(&v, c, false))
-        .find(|s| s.contains("put(marker)"))
-        .expect("a branch that puts");
+    let put = branch_that_puts(&v, &children);
     assert_eq!(
         put,
         "while (not present(marker)) {\nif (not frontIsClear()) {\nput(marker);\n??\n}\nmove();\n}\n??\n"
@@ -164,19 +176,12 @@ fn action_lazybranch_inserts_an_if_before_the_call_fig_13() {
 #[test]
 fn action_lazybranch_else_replaces_the_call_with_a_decision() {
     let v = vocab();
-    let mut p = fig11(&v);
-    let Stop::Breakpoint { path, state } = run(&v, &mut p).stop else {
-        panic!("no breakpoint")
-    };
+    let (p, path, state) = fig11_breakpoint(&v);
     let n = v.instances.len();
     let all: Vec<u16> = (0..v.actions.len() as u16).collect();
     let children = rules::action_lazybranch_else(&p, &path, state, n, &all);
     assert_eq!(children.len(), v.actions.len() - 1);
-    let put = children
-        .iter()
-        .map(|c| source(&v, c, false))
-        .find(|s| s.contains("put(marker)"))
-        .expect("a branch that puts");
+    let put = branch_that_puts(&v, &children);
     assert_eq!(
         put,
         "while (not present(marker)) {\nif (not frontIsClear()) {\nput(marker);\n} else {\nmove();\n}\n}\n??\n"
@@ -197,10 +202,7 @@ fn action_lazybranch_else_replaces_the_call_with_a_decision() {
 #[test]
 fn if_erase_widens_the_precondition_instead_of_branching() {
     let v = vocab();
-    let mut p = fig11(&v);
-    let Stop::Breakpoint { path, state } = run(&v, &mut p).stop else {
-        panic!("no breakpoint")
-    };
+    let (p, path, state) = fig11_breakpoint(&v);
     let mut erased = rules::if_erase(&p, &path, state, v.instances.len()).expect("a call");
     let (pre, _) = move_conditions(&erased);
     assert!(pre.admits(state));

@@ -535,33 +535,42 @@ fn a_starting_program_has_its_procedure_calls_inlined() {
     assert!(synth::sketch_from_ir_ending(&early, &vocab, &[other]).is_err());
 }
 
-/// The mean reward of the program file `file` on highway search seeds, each run through `regusc
-/// run` with the density the search gives it: 0.2 for even thousands, 1.0 for odd ones.
-fn highway_search_mean(file: &str, seeds: &[u64]) -> f64 {
+/// The program file `file` on each highway search seed, run through `regusc run` with the
+/// density the search gives it (0.2 for even thousands, 1.0 for odd ones): its JSON outcomes.
+fn highway_search_runs(file: &str, seeds: &[u64]) -> Vec<serde_json::Value> {
     use crate::support::regusc;
-    let mut total = 0.0;
-    for s in seeds {
-        let task = if (s / 1000) % 2 == 0 {
-            "highwaySparse"
-        } else {
-            "highway"
-        };
-        let run = regusc(&[
-            "run",
-            file,
-            "--env",
-            "highway",
-            "--task",
-            task,
-            "--seed",
-            &s.to_string(),
-            "--format",
-            "json",
-        ]);
-        let r: serde_json::Value = serde_json::from_slice(&run.stdout).expect("json");
-        total += r["reward"].as_f64().expect("reward");
-    }
-    total / seeds.len() as f64
+    seeds
+        .iter()
+        .map(|s| {
+            let task = if (s / 1000) % 2 == 0 {
+                "highwaySparse"
+            } else {
+                "highway"
+            };
+            let run = regusc(&[
+                "run",
+                file,
+                "--env",
+                "highway",
+                "--task",
+                task,
+                "--seed",
+                &s.to_string(),
+                "--format",
+                "json",
+            ]);
+            serde_json::from_slice(&run.stdout).expect("json")
+        })
+        .collect()
+}
+
+/// The mean reward of the program file `file` on highway search seeds ([`highway_search_runs`]).
+fn highway_search_mean(file: &str, seeds: &[u64]) -> f64 {
+    let runs = highway_search_runs(file, seeds);
+    runs.iter()
+        .map(|r| r["reward"].as_f64().expect("reward"))
+        .sum::<f64>()
+        / runs.len() as f64
 }
 
 /// Highway's search maximizes the mean reward: the program it writes scores on the search seeds
@@ -993,27 +1002,75 @@ fn survive_drops_every_program_that_crashes_on_a_search_seed() {
             .map(|s| s.as_u64().expect("seed"))
             .collect();
         assert_eq!(seeds, [0, 1000, 2000, 3000, 4000, 5000]);
-        // The search draws seed s at density 0.2 when s / 1000 is even, at 1.0 when odd.
-        seeds
+        highway_search_runs(&file, &seeds)
             .iter()
-            .filter(|&&s| {
-                let task = if (s / 1000) % 2 == 0 {
-                    "highwaySparse"
-                } else {
-                    "highway"
-                };
-                let range = format!("{s}..{}", s + 1);
-                let out = regusc(&[
-                    "eval", &file, "--env", "highway", "--task", task, "--seeds", &range,
-                    "--format", "json",
-                ]);
-                let e: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
-                e["results"][0]["terminated_by"] == "failure"
-            })
+            .filter(|r| r["terminated_by"] == "failure")
             .count()
     };
     assert_eq!(crashes(true), 0);
     assert!(crashes(false) > 0);
+}
+
+/// `--drive-to-fuel` (on for highway) drops a program that ends before its fuel is spent on a
+/// search seed: from `while (frontIsClear()) { ?? }` the program found drives the whole fuel (or
+/// crashes) on every search seed. Without it, the same search keeps a program that leaves its
+/// loop in front of a blocked lane, with the reward so far.
+#[test]
+fn drive_to_fuel_drops_every_program_that_stops_early_on_a_search_seed() {
+    use crate::support::{regusc, scratch, write};
+    let dir = scratch("synth", "drive-to-fuel");
+    let sketch = write(
+        &dir,
+        "s.regus",
+        "import highway;\nwhile (frontIsClear()) {\n    ??\n}\n",
+    );
+    let ends = |on: &str| -> Vec<String> {
+        let out = regusc(&[
+            "synth",
+            "--env",
+            "highway",
+            "--task",
+            "highway",
+            "--sketch",
+            &sketch,
+            "--pops",
+            "15",
+            "--holdout",
+            "10",
+            "--select",
+            "0",
+            "--drive-to-fuel",
+            on,
+            "--format",
+            "json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        assert_eq!(v["found"], true);
+        let file = write(
+            &dir,
+            &format!("p{on}.regus"),
+            v["program"].as_str().expect("program"),
+        );
+        let seeds: Vec<u64> = v["search_seeds"]
+            .as_array()
+            .expect("seeds")
+            .iter()
+            .map(|s| s.as_u64().expect("seed"))
+            .collect();
+        highway_search_runs(&file, &seeds)
+            .iter()
+            .map(|r| r["terminated_by"].as_str().expect("end").to_string())
+            .collect()
+    };
+    let on = ends("true");
+    assert!(on.iter().all(|t| t == "fuel" || t == "failure"), "{on:?}");
+    let off = ends("false");
+    assert!(off.iter().any(|t| t == "end"), "{off:?}");
 }
 
 /// Candidates deep in the queue lose the runs they paused in (`Params::cached_runs`): a child of
