@@ -1,3 +1,8 @@
+/// The synthesizer's completer allocates and frees many small programs and world copies; mimalloc
+/// keeps that off glibc's slow paths (measured in `bench/synth.md`).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> std::process::ExitCode {
     regusc::cli::main()
 }

@@ -24,6 +24,7 @@ const OPTIONS: &[&str] = &[
     "max_loops",
     "holdout",
     "larger",
+    "larger_search",
     "rounds",
     "cp",
     "uct",
@@ -335,6 +336,7 @@ fn apply(
             "max_loops" => cfg.max_loops = get(&key, &v, n)?,
             "holdout" => cfg.holdout = get(&key, &v, n)?,
             "larger" => cfg.larger = get(&key, &v, n)?,
+            "larger_search" => cfg.larger_search = get(&key, &v, n)?,
             "rounds" => cfg.rounds = get(&key, &v, n)?,
             "cp" => {
                 let cp: f64 = get(&key, &v, "a float")?;

@@ -52,7 +52,11 @@ def test_synth_options_reach_the_search():
     assert r.found and r.holdout["seeds"] == range(100000, 100100)
     larger = r.holdout["larger"]
     assert larger["seeds"] == range(300000, 300010) and larger["success_rate"] == 1.0
-    assert r.search_seeds[:2] == [0, 1000] and r.check_seeds == []
+    # The default search seed of a larger world comes after the held-out larger ones.
+    assert r.search_seeds[:3] == [0, 1000, 300010] and r.check_seeds == []
+    none = regusc.synth(env="karel", task="topOff", holdout=10, larger_search=0)
+    assert none.search_seeds[:5] == [0, 1000, 2000, 3000, 4000]
+    assert 300100 not in none.search_seeds
     # One rollout per round and no rounds of validation but the first.
     one = regusc.synth(env="karel", task="topOff", rollouts=1, rounds=1, holdout=10)
     assert one.rollouts == 1 and one.rounds == 1

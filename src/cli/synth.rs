@@ -56,7 +56,7 @@ pub struct SynthArgs {
     /// doorKey 150000).
     #[arg(long, value_name = "N")]
     pub multi_loop_pops: Option<usize>,
-    /// The weight of program size against reward (default 0.04; seeder and doorKey: 0.2).
+    /// The weight of program size against reward (default 0.04; every Karel task: 0.2).
     #[arg(long)]
     pub lambda: Option<f64>,
     /// At most this many loops in a sketch.
@@ -79,6 +79,10 @@ pub struct SynthArgs {
     /// and seeder, 0 otherwise; 0: none). The first that fails joins the search seeds.
     #[arg(long, value_name = "N")]
     pub larger: Option<u64>,
+    /// Search seeds of larger worlds (twice the default side) beside the SEEDS of the default
+    /// size, from the first round on (default 1 where `--larger` is, 0 otherwise).
+    #[arg(long, value_name = "N")]
+    pub larger_search: Option<u64>,
     /// Deepening: a sketch the tree search has passed through 2, 4, 8, ... times, up to N, is
     /// completed again with that many times the pops (0: off, each sketch completed once).
     #[arg(long, value_name = "N")]
@@ -543,6 +547,7 @@ where
         holdout_start: 100_000,
         larger: a.larger.unwrap_or(defaults.larger),
         larger_start: defaults.larger_start,
+        larger_search: a.larger_search.unwrap_or(defaults.larger_search),
         rounds: a.rounds,
         sketch,
         // The artifact reaches doorKey's key (0.5) first, then the target.

@@ -377,9 +377,11 @@ impl<D> Runs<D> {
             .into_iter()
             .map(|(run, cp)| {
                 let kept = match cp {
-                    None => Kept::Nothing,
                     Some(cp) if cp.path == *at => Kept::Here(Box::new(cp)),
                     Some(_) => Kept::Elsewhere,
+                    // Taken with `Capture::At(at)`, a run that paused elsewhere holds none.
+                    None if run.paused_elsewhere => Kept::Elsewhere,
+                    None => Kept::Nothing,
                 };
                 (run, kept)
             })
@@ -400,20 +402,28 @@ impl<D: Domain + Clone> Runs<D> {
         prog: &mut [Stmt],
         table: &Table<'_>,
         mode: Mode,
+        capture: exec::Capture<'_>,
     ) -> Option<(exec::Run, Option<exec::Checkpoint<D>>, u64)> {
         let (run, checkpoint) = self.seeds.get(s)?;
         match (&run.stop, checkpoint) {
             (_, Kept::Here(cp)) => {
                 // Paused exactly where the child differs: go on from there.
                 let before = cp.skills();
-                let (r, c) = exec::resume(prog, (**cp).clone(), table, mode);
+                let (r, c) = exec::resume(prog, (**cp).clone(), table, mode, capture);
                 let new = r.skills - before;
                 Some((r, c, new))
             }
             // The child's statements after `at` may sit at other paths than the candidate's: the
             // checkpoint's path means nothing there, so the child keeps the run but no checkpoint.
-            (Stop::Hole { .. }, Kept::Elsewhere) => Some((run.clone(), None, 0)),
-            (Stop::Done(_), _) => Some((run.clone(), None, 0)),
+            // Kept without a checkpoint, the run is one that held none.
+            (Stop::Hole { .. }, Kept::Elsewhere) | (Stop::Done(_), _) => Some((
+                exec::Run {
+                    paused_elsewhere: false,
+                    ..run.clone()
+                },
+                None,
+                0,
+            )),
             _ => None,
         }
     }
@@ -1005,14 +1015,16 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         mode: Mode,
         parent: Option<&Runs<D>>,
         cost: &mut Counters,
+        capture: exec::Capture<'_>,
     ) -> (exec::Run, Option<exec::Checkpoint<D>>) {
         if let Some((run, cp, new)) =
-            parent.and_then(|p| p.child_run(s, prog, self.env.table, mode))
+            parent.and_then(|p| p.child_run(s, prog, self.env.table, mode, capture))
         {
             cost.env_steps += new;
             return (run, cp);
         }
-        let (run, cp) = exec::run_capture(prog, self.starts[s].clone(), self.env.table, mode);
+        let (run, cp) =
+            exec::run_capture(prog, self.starts[s].clone(), self.env.table, mode, capture);
         cost.env_steps += run.skills;
         (run, cp)
     }
@@ -1039,7 +1051,14 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                 Mode::Record
             };
             let mut seeds: Vec<(exec::Run, Option<exec::Checkpoint<D>>)> = Vec::with_capacity(n);
-            let (run, cp) = self.run_seed(search, &mut prog, mode, parent, cost);
+            let (run, mut cp) = self.run_seed(
+                search,
+                &mut prog,
+                mode,
+                parent,
+                cost,
+                exec::Capture::Anywhere,
+            );
             if self.misplaced(&run) {
                 return Verdict::Fail;
             }
@@ -1066,6 +1085,16 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             } else {
                 Mode::Forced
             };
+            // The candidate keeps the other seeds' checkpoints only where its children differ from
+            // it, and only if it is queued.
+            let capture = match &run.stop {
+                Stop::Hole { path, .. } | Stop::Breakpoint { path, .. }
+                    if !reached && self.params.resume =>
+                {
+                    exec::Capture::At(path)
+                }
+                _ => exec::Capture::Never,
+            };
             // Maximizing (a simulator domain, whose runs are long), the other seeds run in
             // parallel; their results are taken in seed order, so the search is the same.
             type Done<D> = (exec::Run, Option<exec::Checkpoint<D>>, Counters);
@@ -1079,7 +1108,11 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                         (i != search).then(|| {
                             let mut c = Counters::default();
                             let mut copy = prog.clone();
-                            let (r, cp) = self.run_seed(i, &mut copy, other_mode, parent, &mut c);
+                            let (r, mut cp) =
+                                self.run_seed(i, &mut copy, other_mode, parent, &mut c, capture);
+                            if let Some(cp) = cp.as_mut() {
+                                cp.set_conditions(copy);
+                            }
                             (r, cp, c)
                         })
                     })
@@ -1088,7 +1121,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             }
             for i in 0..n {
                 if i == search {
-                    seeds.push((run.clone(), cp.clone()));
+                    seeds.push((run.clone(), cp.take()));
                     continue;
                 }
                 // A parallel run's cost counts when it is taken, as a sequential one's does.
@@ -1099,7 +1132,12 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     }
                     None => {
                         let mut copy = prog.clone();
-                        self.run_seed(i, &mut copy, other_mode, parent, cost)
+                        let (r, mut cp) =
+                            self.run_seed(i, &mut copy, other_mode, parent, cost, capture);
+                        if let Some(cp) = cp.as_mut() {
+                            cp.set_conditions(copy);
+                        }
+                        (r, cp)
                     }
                 };
                 if self.misplaced(&r) {

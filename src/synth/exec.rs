@@ -35,6 +35,9 @@ pub struct Run {
     pub skills: u64,
     /// The run ended (goal, failure, fuel) at a skill inside a loop.
     pub done_in_loop: bool,
+    /// Taken with [`Capture::At`], the run paused at another path, where
+    /// [`Capture::Anywhere`] would have taken a checkpoint.
+    pub paused_elsewhere: bool,
 }
 
 /// The predicate instances and actions a program is made of.
@@ -87,6 +90,20 @@ pub enum Mode {
 /// than running them again.
 const MIN_PREFIX: u64 = 32;
 
+/// Which checkpoint a run takes where it pauses.
+#[derive(Clone, Copy, Debug)]
+pub enum Capture<'p> {
+    /// None ([`run`]).
+    Never,
+    /// Wherever it pauses, with a copy of the program's conditions then.
+    Anywhere,
+    /// Only a pause at this path, without the program's conditions: the run is on a copy of
+    /// the program, which the caller hands over with [`Checkpoint::set_conditions`] (one copy
+    /// fewer). A candidate keeps only the checkpoints its children can go on from, those at
+    /// the path where they differ from it; the others cost a copy of the world and the program.
+    At(&'p [(u16, u8)]),
+}
+
 /// Guards against loops that cost no fuel.
 const MAX_ITERATIONS: u64 = 1_000_000;
 
@@ -100,9 +117,10 @@ struct Machine<'t, 'a, D> {
     /// Enclosing loops: their condition and the agent's position when the loop was entered.
     loops: Vec<(Lit, u64)>,
     /// Take a checkpoint where the run pauses (before the enclosing loops unwind).
-    capture: bool,
+    capture: Capture<'t>,
     paused: Option<Checkpoint<D>>,
     done_in_loop: bool,
+    paused_elsewhere: bool,
     /// α(σ) after the last skill: the state before the next one, as nothing but a skill changes
     /// a predicate (`Domain::end_iteration` does not); `None` before the first skill of a run.
     after: Option<u64>,
@@ -128,6 +146,12 @@ impl<D> Checkpoint<D> {
     pub fn skills(&self) -> u64 {
         self.skills
     }
+
+    /// The program's conditions at the pause, for a checkpoint taken with [`Capture::At`]: the
+    /// copy the run was on.
+    pub fn set_conditions(&mut self, prog: Vec<Stmt>) {
+        self.conditions = std::sync::Arc::new(prog);
+    }
 }
 
 /// Let the checkpoints of one candidate's runs that hold equal conditions share one copy of
@@ -150,6 +174,7 @@ pub fn run_capture<D: Domain + Clone>(
     mut start: D,
     table: &Table<'_>,
     mode: Mode,
+    capture: Capture<'_>,
 ) -> (Run, Option<Checkpoint<D>>) {
     let reward = start.initial_reward();
     let mut m = Machine {
@@ -160,9 +185,10 @@ pub fn run_capture<D: Domain + Clone>(
         skills: 0,
         iterations: 0,
         loops: Vec::new(),
-        capture: true,
+        capture,
         paused: None,
         done_in_loop: false,
+        paused_elsewhere: false,
         after: None,
     };
     let mut path = Vec::new();
@@ -178,6 +204,7 @@ pub fn resume<D: Domain + Clone>(
     at: Checkpoint<D>,
     table: &Table<'_>,
     mode: Mode,
+    capture: Capture<'_>,
 ) -> (Run, Option<Checkpoint<D>>) {
     let Checkpoint {
         mut domain,
@@ -196,9 +223,10 @@ pub fn resume<D: Domain + Clone>(
         skills,
         iterations,
         loops,
-        capture: true,
+        capture,
         paused: None,
         done_in_loop: false,
+        paused_elsewhere: false,
         after: None,
     };
     join_conditions(prog, &conditions, Some(&target));
@@ -298,7 +326,9 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
         // Taken where the run paused, before the enclosing loops ended their iterations.
         let checkpoint = match &stop {
             Stop::Hole { .. } | Stop::Breakpoint { .. } => self.paused.map(|mut c| {
-                c.conditions = std::sync::Arc::new(prog.to_vec());
+                if matches!(self.capture, Capture::Anywhere) {
+                    c.conditions = std::sync::Arc::new(prog.to_vec());
+                }
                 c
             }),
             Stop::Done(_) => None,
@@ -309,6 +339,7 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
                 stop,
                 skills: self.skills,
                 done_in_loop: self.done_in_loop,
+                paused_elsewhere: self.paused_elsewhere,
             },
             checkpoint,
         )
@@ -336,9 +367,10 @@ pub fn run<D: Domain + Clone>(
         skills: 0,
         iterations: 0,
         loops: Vec::new(),
-        capture: false,
+        capture: Capture::Never,
         paused: None,
         done_in_loop: false,
+        paused_elsewhere: false,
         after: None,
     };
     let mut path = Vec::new();
@@ -351,6 +383,7 @@ pub fn run<D: Domain + Clone>(
         stop,
         skills: m.skills,
         done_in_loop: m.done_in_loop,
+        paused_elsewhere: false,
     }
 }
 
@@ -358,7 +391,15 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
     /// The checkpoint of a pause at `path`, if asked for.
     fn pause(&mut self, path: &Path) {
         // A short prefix is cheaper to run again than to copy.
-        if self.capture && self.skills >= MIN_PREFIX {
+        let wanted = match self.capture {
+            Capture::Never => false,
+            Capture::Anywhere => true,
+            Capture::At(at) => at == path.as_slice(),
+        };
+        if !wanted && matches!(self.capture, Capture::At(_)) && self.skills >= MIN_PREFIX {
+            self.paused_elsewhere = true;
+        }
+        if wanted && self.skills >= MIN_PREFIX {
             self.paused = Some(Checkpoint {
                 domain: self.domain.clone(),
                 path: path.clone(),
@@ -578,6 +619,7 @@ mod tests {
             stop: Stop::Done(Termination::End),
             skills: 0,
             done_in_loop: false,
+            paused_elsewhere: false,
         };
         let cp = Checkpoint {
             domain: (),

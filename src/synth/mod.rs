@@ -69,6 +69,11 @@ pub struct Config {
     /// 0: none.
     pub larger: u64,
     pub larger_start: u64,
+    /// Search seeds drawn larger from the start (`larger_search_seeds`): past the held-out
+    /// larger seeds, even, so that Karel draws them at twice the default side. A program that
+    /// walks the default room by luck scores below 1 on them in the first round, instead of
+    /// passing every search seed and failing a larger held-out world a round later.
+    pub larger_search: u64,
     /// Rounds of "validate, add a failing held-out seed to the search seeds, search again".
     pub rounds: usize,
     /// The held-out success that ends the rounds (`None`: every held-out seed). A task whose
@@ -190,6 +195,13 @@ impl Config {
         self.larger_start..self.larger_start + self.larger
     }
 
+    /// The search seeds of larger worlds ([`Config::larger_search`]): even seeds from
+    /// `larger_start + larger + 2·larger_search·seed` on, disjoint from the held-out ones.
+    pub fn larger_search_seeds(&self) -> impl Iterator<Item = u64> + '_ {
+        let first = self.larger_start + self.larger + 2 * self.larger_search * self.seed;
+        (0..self.larger_search).map(move |k| first + 2 * k)
+    }
+
     /// The seeds goals are checked on: between the search seeds, never held-out ones.
     pub fn select_range(&self) -> std::ops::Range<u64> {
         self.select_start..self.select_start + self.select
@@ -216,6 +228,7 @@ impl Default for Config {
             holdout_start: 100_000,
             larger: 0,
             larger_start: 300_000,
+            larger_search: 0,
             rounds: 20,
             sketch: None,
             sub_goals: Vec::new(),
@@ -725,6 +738,7 @@ pub fn synthesize<D: Domain + Clone + Send + Sync>(
     let table = vocab.table();
     let mut search_seeds: Vec<u64> = (0..cfg.seeds.max(1) as u64)
         .map(|k| cfg.seed + 1000 * k)
+        .chain(cfg.larger_search_seeds())
         .collect();
     let mut counters = Counters::default();
     let mut kept: Option<Vec<Stmt>> = None;

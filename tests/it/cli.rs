@@ -582,6 +582,8 @@ fn synth_search_log_has_every_pop() {
 #[test]
 fn synth_widen_makes_the_annotations_hold_on_held_out_seeds() {
     let d = scratch("widen");
+    // Without the default's search seed of a larger maze, whose runs already reach every
+    // state the held-out mazes do: the search seeds alone infer narrower conditions.
     let args = [
         "synth",
         "--env",
@@ -590,6 +592,8 @@ fn synth_widen_makes_the_annotations_hold_on_held_out_seeds() {
         "maze",
         "--holdout",
         "100",
+        "--larger-search",
+        "0",
     ];
     let mut without = args.to_vec();
     without.extend(["--widen", "false"]);

@@ -157,11 +157,14 @@ fn a_synth_report_holds_the_program_the_search_and_the_episodes() {
         )),
         "the page's held-out success differs from the validation's {success}"
     );
-    // The five search seeds and the held-out seeds are listed; the search seeds are drawn first.
+    // The search seeds (five and one larger world) and the held-out seeds are listed; the
+    // search seeds are drawn first.
+    let search = v["search_seeds"].as_array().expect("search seeds").len();
+    assert_eq!(search, 6, "{}", v["search_seeds"]);
     let counted = v["holdout"]["counted"].as_u64().expect("counted") as usize;
-    assert_eq!(rows(&html, "sortable runs"), 5 + counted);
+    assert_eq!(rows(&html, "sortable runs"), search + counted);
     assert_eq!(html.matches("<template id=\"anim-").count(), 16);
-    assert_eq!(html.matches(" (search) · reward").count(), 5);
+    assert_eq!(html.matches(" (search) · reward").count(), search);
 }
 
 /// A large evaluation stays small: every episode in the table, worst first, pictures of only

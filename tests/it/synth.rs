@@ -1098,14 +1098,45 @@ fn shedding_the_queues_runs_keeps_the_search() {
 }
 
 #[test]
+fn a_larger_search_seed_makes_the_first_round_general() {
+    // maze, search seed 8, with the task's defaults (one search seed of a world twice the
+    // default side): the first round's program solves the larger held-out mazes too, where
+    // without that seed it solves every 8×8 maze but not every larger one (the next test).
+    use regusc::karel::synth as ks;
+    let cfg = Config {
+        seed: 8,
+        holdout: 200,
+        ..ks::config(Task::Maze)
+    };
+    assert_eq!(cfg.larger_search, 1);
+    let r = synth::synthesize(
+        &ks::vocabulary(),
+        &KAREL,
+        &ks::environment(Task::Maze),
+        &ks::validator(Task::Maze),
+        &cfg,
+        &mut |_| {},
+    );
+    let larger: Vec<u64> = cfg.larger_search_seeds().collect();
+    assert_eq!(larger, [ks::LARGER_START + ks::LARGER + 16]);
+    assert_eq!(ks::side_for(Task::Maze, larger[0]), Some(16));
+    assert_eq!(&r.search_seeds[..], &[8, 1008, 2008, 3008, 4008, larger[0]]);
+    assert_eq!(r.rounds, 1);
+    let v = r.validation.as_ref().expect("validated");
+    let l = v.larger.as_ref().expect("larger worlds validated");
+    assert_eq!((v.success_rate, l.success_rate, l.counted), (1.0, 1.0, 100));
+}
+
+#[test]
 fn larger_held_out_worlds_join_the_search_seeds() {
-    // maze, search seed 8, with the task's defaults: the first round's program solves every
+    // maze, search seed 8, with the task's defaults but no larger search seed: the first round's program solves every
     // held-out 8×8 maze but not every larger one; the first larger maze it fails joins the
     // search seeds, and the next round's program solves the larger held-out mazes too.
     use regusc::karel::synth as ks;
     let cfg = Config {
         seed: 8,
         holdout: 200,
+        larger_search: 0,
         ..ks::config(Task::Maze)
     };
     assert_eq!(cfg.larger, ks::LARGER);

@@ -75,7 +75,9 @@ pub(crate) struct Board {
     pub(crate) rows: usize,
     pub(crate) cols: usize,
     pub(crate) stride: usize,
-    pub(crate) walls: Vec<bool>,
+    /// Shared between the copies of a run (the synthesizer's checkpoints): only doorKey's
+    /// door changes it, copying it then.
+    pub(crate) walls: std::sync::Arc<Vec<bool>>,
     pub(crate) markers: Vec<u32>,
     pub(crate) hero: usize,
     pub(crate) dir: usize,
@@ -99,8 +101,9 @@ impl Board {
         self.cols = cols;
         self.stride = cols + 2;
         let n = (rows + 2) * self.stride;
-        self.walls.clear();
-        self.walls.resize(n, true);
+        let walls = std::sync::Arc::make_mut(&mut self.walls);
+        walls.clear();
+        walls.resize(n, true);
         self.markers.clear();
         self.markers.resize(n, 0);
         self.marked = 0;
@@ -112,7 +115,7 @@ impl Board {
             if w.is_wall(r, c) {
                 continue;
             }
-            if let Some(x) = self.walls.get_mut(i) {
+            if let Some(x) = std::sync::Arc::make_mut(&mut self.walls).get_mut(i) {
                 *x = false;
             }
             self.free += 1;
@@ -167,8 +170,8 @@ impl Board {
 
     /// Make a wall cell free (doorKey's door).
     pub(crate) fn open(&mut self, i: usize) {
-        if let Some(w) = self.walls.get_mut(i) {
-            if *w {
+        if self.wall(i) {
+            if let Some(w) = std::sync::Arc::make_mut(&mut self.walls).get_mut(i) {
                 *w = false;
                 self.free += 1;
             }

@@ -63,13 +63,14 @@ pub fn config(task: Task) -> Config {
         params.pops_multi_loop = 3500;
     }
     params.close_exiting_loops = task == Task::Seeder;
+    let scales = task.default_side().is_some();
     let cfg = Config {
-        larger: if task.default_side().is_some() {
-            LARGER
-        } else {
-            0
-        },
+        larger: if scales { LARGER } else { 0 },
         larger_start: LARGER_START,
+        // One search seed of a world twice the default side (seeder, 10 s, seeds 0..9: 6
+        // general programs instead of 4, the failing ones 1.3-2.0x faster at 40 s; two such
+        // seeds: 5; the other tasks that scale stay 10 of 10, harvester 1.3 s instead of 0.7).
+        larger_search: if scales { 1 } else { 0 },
         deepen: DEEPEN,
         cp: if task == Task::Seeder { 1.0 } else { 0.2 },
         seeds: if task == Task::Harvester { 1 } else { 5 },
