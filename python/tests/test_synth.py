@@ -123,11 +123,13 @@ def test_a_sketch_the_synthesizer_cannot_complete_is_a_compile_error():
 
 
 def test_annotations_are_widened_by_default_so_they_hold_on_unseen_seeds():
-    r = regusc.synth(env="karel", task="maze")
+    # Without the default's search seed of a larger maze, whose runs already reach every state
+    # the held-out mazes do: the search seeds alone infer narrower conditions.
+    r = regusc.synth(env="karel", task="maze", larger_search=0)
     p = regusc.compile(r.source, name="maze.regus", check_annotations=True)
     e = p.eval(seeds=range(200_000, 200_200))
     assert "annotation" not in e.terminated_by and e.success_rate == 1.0
-    narrow = regusc.synth(env="karel", task="maze", widen=False)
+    narrow = regusc.synth(env="karel", task="maze", widen=False, larger_search=0)
     assert body(narrow.source) != body(r.source)  # the inferred conditions are narrower
 
 
