@@ -67,9 +67,10 @@ pub fn config(task: Task) -> Config {
     let cfg = Config {
         larger: if scales { LARGER } else { 0 },
         larger_start: LARGER_START,
-        // One search seed of a world twice the default side (seeder, 10 s, seeds 0..9: 6
+        // One search seed of a world twice the default side (seeder, 10 s, seeds 0..9: 6-7
         // general programs instead of 4, the failing ones 1.3-2.0x faster at 40 s; two such
-        // seeds: 5; the other tasks that scale stay 10 of 10, harvester 1.3 s instead of 0.7).
+        // seeds: 5; the other tasks that scale stay 10 of 10, harvester 1.3 s instead of 0.7;
+        // bench/synth-seeds.md).
         larger_search: if scales { 1 } else { 0 },
         deepen: DEEPEN,
         cp: if task == Task::Seeder { 1.0 } else { 0.2 },
