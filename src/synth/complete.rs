@@ -415,7 +415,8 @@ impl<D: Domain + Clone> Runs<D> {
             }
             // The child's statements after `at` may sit at other paths than the candidate's: the
             // checkpoint's path means nothing there, so the child keeps the run but no checkpoint.
-            // Kept without a checkpoint, the run is one that held none.
+            // The reused run has no checkpoint of its own: to this child's children it is one
+            // that took none (`Kept::Nothing`).
             (Stop::Hole { .. }, Kept::Elsewhere) | (Stop::Done(_), _) => Some((
                 exec::Run {
                     paused_elsewhere: false,
@@ -1029,6 +1030,25 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         (run, cp)
     }
 
+    /// [`Search::run_seed`] on a copy of `prog`, which what it infers leaves as it is: a
+    /// checkpoint it takes ([`exec::Capture::At`]) holds the copy's conditions.
+    fn run_on_copy(
+        &self,
+        s: usize,
+        prog: &[Stmt],
+        mode: Mode,
+        parent: Option<&Runs<D>>,
+        cost: &mut Counters,
+        capture: exec::Capture<'_>,
+    ) -> (exec::Run, Option<exec::Checkpoint<D>>) {
+        let mut copy = prog.to_vec();
+        let (run, mut cp) = self.run_seed(s, &mut copy, mode, parent, cost, capture);
+        if let Some(cp) = cp.as_mut() {
+            cp.set_conditions(copy);
+        }
+        (run, cp)
+    }
+
     fn run_candidate(
         &self,
         mut prog: Vec<Stmt>,
@@ -1107,12 +1127,8 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     .map(|i| {
                         (i != search).then(|| {
                             let mut c = Counters::default();
-                            let mut copy = prog.clone();
-                            let (r, mut cp) =
-                                self.run_seed(i, &mut copy, other_mode, parent, &mut c, capture);
-                            if let Some(cp) = cp.as_mut() {
-                                cp.set_conditions(copy);
-                            }
+                            let (r, cp) =
+                                self.run_on_copy(i, prog, other_mode, parent, &mut c, capture);
                             (r, cp, c)
                         })
                     })
@@ -1130,15 +1146,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                         cost.add(c);
                         (r, cp)
                     }
-                    None => {
-                        let mut copy = prog.clone();
-                        let (r, mut cp) =
-                            self.run_seed(i, &mut copy, other_mode, parent, cost, capture);
-                        if let Some(cp) = cp.as_mut() {
-                            cp.set_conditions(copy);
-                        }
-                        (r, cp)
-                    }
+                    None => self.run_on_copy(i, &prog, other_mode, parent, cost, capture),
                 };
                 if self.misplaced(&r) {
                     return Verdict::Fail;

@@ -391,25 +391,26 @@ impl<D: Domain + Clone> Machine<'_, '_, D> {
     /// The checkpoint of a pause at `path`, if asked for.
     fn pause(&mut self, path: &Path) {
         // A short prefix is cheaper to run again than to copy.
-        let wanted = match self.capture {
-            Capture::Never => false,
-            Capture::Anywhere => true,
-            Capture::At(at) => at == path.as_slice(),
-        };
-        if !wanted && matches!(self.capture, Capture::At(_)) && self.skills >= MIN_PREFIX {
-            self.paused_elsewhere = true;
+        if self.skills < MIN_PREFIX {
+            return;
         }
-        if wanted && self.skills >= MIN_PREFIX {
-            self.paused = Some(Checkpoint {
-                domain: self.domain.clone(),
-                path: path.clone(),
-                conditions: std::sync::Arc::default(),
-                reward: self.reward,
-                skills: self.skills,
-                iterations: self.iterations,
-                loops: self.loops.clone(),
-            });
+        match self.capture {
+            Capture::Never => return,
+            Capture::At(at) if at != path.as_slice() => {
+                self.paused_elsewhere = true;
+                return;
+            }
+            Capture::At(_) | Capture::Anywhere => {}
         }
+        self.paused = Some(Checkpoint {
+            domain: self.domain.clone(),
+            path: path.clone(),
+            conditions: std::sync::Arc::default(),
+            reward: self.reward,
+            skills: self.skills,
+            iterations: self.iterations,
+            loops: self.loops.clone(),
+        });
     }
 
     /// The iterations of a loop already on `self.loops`, which it leaves.

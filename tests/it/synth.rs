@@ -1097,6 +1097,19 @@ fn shedding_the_queues_runs_keeps_the_search() {
     );
 }
 
+/// A maze search through the real checker and interpreter, with `cfg`.
+fn synthesize_maze(cfg: &Config) -> synth::Synthesis {
+    use regusc::karel::synth as ks;
+    synth::synthesize(
+        &ks::vocabulary(),
+        &KAREL,
+        &ks::environment(Task::Maze),
+        &ks::validator(Task::Maze),
+        cfg,
+        &mut |_| {},
+    )
+}
+
 #[test]
 fn a_larger_search_seed_makes_the_first_round_general() {
     // maze, search seed 8, with the task's defaults (one search seed of a world twice the
@@ -1109,14 +1122,7 @@ fn a_larger_search_seed_makes_the_first_round_general() {
         ..ks::config(Task::Maze)
     };
     assert_eq!(cfg.larger_search, 1);
-    let r = synth::synthesize(
-        &ks::vocabulary(),
-        &KAREL,
-        &ks::environment(Task::Maze),
-        &ks::validator(Task::Maze),
-        &cfg,
-        &mut |_| {},
-    );
+    let r = synthesize_maze(&cfg);
     let larger: Vec<u64> = cfg.larger_search_seeds().collect();
     assert_eq!(larger, [ks::LARGER_START + ks::LARGER + 16]);
     assert_eq!(ks::side_for(Task::Maze, larger[0]), Some(16));
@@ -1140,14 +1146,7 @@ fn larger_held_out_worlds_join_the_search_seeds() {
         ..ks::config(Task::Maze)
     };
     assert_eq!(cfg.larger, ks::LARGER);
-    let r = synth::synthesize(
-        &ks::vocabulary(),
-        &KAREL,
-        &ks::environment(Task::Maze),
-        &ks::validator(Task::Maze),
-        &cfg,
-        &mut |_| {},
-    );
+    let r = synthesize_maze(&cfg);
     let joined: Vec<u64> = r
         .search_seeds
         .iter()

@@ -101,9 +101,14 @@ impl Board {
         self.cols = cols;
         self.stride = cols + 2;
         let n = (rows + 2) * self.stride;
-        let walls = std::sync::Arc::make_mut(&mut self.walls);
-        walls.clear();
-        walls.resize(n, true);
+        // Reused when no copy shares it, else replaced (a copy keeps the old walls).
+        match std::sync::Arc::get_mut(&mut self.walls) {
+            Some(walls) => {
+                walls.clear();
+                walls.resize(n, true);
+            }
+            None => self.walls = std::sync::Arc::new(vec![true; n]),
+        }
         self.markers.clear();
         self.markers.resize(n, 0);
         self.marked = 0;
