@@ -134,6 +134,21 @@ pub trait Domain {
 
     /// Evaluate predicate `pred` on objects `args` (host ids, already type-checked).
     fn predicate(&self, pred: Id, args: &[Id]) -> bool;
+    /// The values of `instances` as bits (bit `i`: `instances[i]` holds; at most 64): the
+    /// synthesizer's abstract state, taken after every skill. By default each instance is
+    /// evaluated with [`Domain::predicate`]; a domain whose predicates share work may override it
+    /// with the same result.
+    fn predicate_bits(&self, instances: &[(Id, crate::ir::Args)]) -> u64 {
+        let mut bits = 0u64;
+        let mut buf = [0 as Id; crate::ir::MAX_ARGS];
+        let instances = instances.get(..64).unwrap_or(instances);
+        for (i, (pred, args)) in instances.iter().enumerate() {
+            if self.predicate(*pred, args.resolve(&[], &mut buf)) {
+                bits |= 1 << i;
+            }
+        }
+        bits
+    }
     /// Apply skill `skill` to objects `args`; return the reward of this step.
     fn skill(&mut self, skill: Id, args: &[Id]) -> f64;
 

@@ -1030,21 +1030,24 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
         (run, cp)
     }
 
-    /// [`Search::run_seed`] on a copy of `prog`, which what it infers leaves as it is: a
-    /// checkpoint it takes ([`exec::Capture::At`]) holds the copy's conditions.
+    /// [`Search::run_seed`] on a copy of `prog` in `copy`, which what it infers leaves as it is: a
+    /// checkpoint it takes ([`exec::Capture::At`]) holds the copy's conditions (and takes the
+    /// buffer). `copy` is reused across seeds: a copy into it allocates only where its shape differs.
+    #[allow(clippy::too_many_arguments)]
     fn run_on_copy(
         &self,
         s: usize,
         prog: &[Stmt],
+        copy: &mut Vec<Stmt>,
         mode: Mode,
         parent: Option<&Runs<D>>,
         cost: &mut Counters,
         capture: exec::Capture<'_>,
     ) -> (exec::Run, Option<exec::Checkpoint<D>>) {
-        let mut copy = prog.to_vec();
-        let (run, mut cp) = self.run_seed(s, &mut copy, mode, parent, cost, capture);
+        prog.clone_into(copy);
+        let (run, mut cp) = self.run_seed(s, copy, mode, parent, cost, capture);
         if let Some(cp) = cp.as_mut() {
-            cp.set_conditions(copy);
+            cp.set_conditions(std::mem::take(copy));
         }
         (run, cp)
     }
@@ -1119,6 +1122,7 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
             // parallel; their results are taken in seed order, so the search is the same.
             type Done<D> = (exec::Run, Option<exec::Checkpoint<D>>, Counters);
             let mut parallel: Vec<Option<Done<D>>> = Vec::new();
+            let mut copy = Vec::new();
             if self.params.maximize {
                 use rayon::prelude::*;
                 let prog = &prog;
@@ -1127,8 +1131,15 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                     .map(|i| {
                         (i != search).then(|| {
                             let mut c = Counters::default();
-                            let (r, cp) =
-                                self.run_on_copy(i, prog, other_mode, parent, &mut c, capture);
+                            let (r, cp) = self.run_on_copy(
+                                i,
+                                prog,
+                                &mut Vec::new(),
+                                other_mode,
+                                parent,
+                                &mut c,
+                                capture,
+                            );
                             (r, cp, c)
                         })
                     })
@@ -1146,7 +1157,9 @@ impl<D: Domain + Clone + Send + Sync> Search<'_, '_, D> {
                         cost.add(c);
                         (r, cp)
                     }
-                    None => self.run_on_copy(i, &prog, other_mode, parent, cost, capture),
+                    None => {
+                        self.run_on_copy(i, &prog, &mut copy, other_mode, parent, cost, capture)
+                    }
                 };
                 if self.misplaced(&r) {
                     return Verdict::Fail;

@@ -52,14 +52,7 @@ pub struct Table<'a> {
 impl Table<'_> {
     /// α(σ) as a bit per predicate instance.
     pub fn state<D: Domain + ?Sized>(&self, d: &D) -> u64 {
-        let mut bits = 0u64;
-        let mut buf = [0 as Id; MAX_ARGS];
-        for (i, (pred, args)) in self.instances.iter().enumerate() {
-            if d.predicate(*pred, args.resolve(&[], &mut buf)) {
-                bits |= 1 << i;
-            }
-        }
-        bits
+        d.predicate_bits(self.instances)
     }
 
     fn lit<D: Domain + ?Sized>(&self, d: &D, l: Lit) -> bool {

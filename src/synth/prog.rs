@@ -123,7 +123,7 @@ pub enum HoleKind {
 }
 
 /// A statement of a partial program.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Stmt {
     /// A skill applied to objects (an index into the completer's action table), with its inferred
     /// precondition and postcondition.
@@ -142,6 +142,60 @@ pub enum Stmt {
         otherwise: Vec<Stmt>,
     },
     Hole(HoleKind),
+}
+
+/// `clone_from` reuses the blocks of a program of the same shape: the completer copies a candidate
+/// once per search seed into one buffer (see `Search::run_candidate`), without allocating.
+impl Clone for Stmt {
+    fn clone(&self) -> Self {
+        match self {
+            Stmt::Act { action, pre, post } => Stmt::Act {
+                action: *action,
+                pre: *pre,
+                post: *post,
+            },
+            Stmt::While { cond, body } => Stmt::While {
+                cond: *cond,
+                body: body.clone(),
+            },
+            Stmt::If {
+                cond,
+                then,
+                otherwise,
+            } => Stmt::If {
+                cond: *cond,
+                then: then.clone(),
+                otherwise: otherwise.clone(),
+            },
+            Stmt::Hole(kind) => Stmt::Hole(*kind),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        match (self, source) {
+            (Stmt::While { cond, body }, Stmt::While { cond: c, body: b }) => {
+                *cond = *c;
+                body.clone_from(b);
+            }
+            (
+                Stmt::If {
+                    cond,
+                    then,
+                    otherwise,
+                },
+                Stmt::If {
+                    cond: c,
+                    then: t,
+                    otherwise: o,
+                },
+            ) => {
+                *cond = *c;
+                then.clone_from(t);
+                otherwise.clone_from(o);
+            }
+            (this, source) => *this = source.clone(),
+        }
+    }
 }
 
 /// One application of a skill to objects, or a call of a library procedure (a curriculum skill):

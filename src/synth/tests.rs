@@ -556,3 +556,49 @@ fn the_elite_keeps_the_best_distinct_programs_in_order() {
     assert_eq!(f.programs.len(), 3);
     assert_eq!(Elite::new(0).capacity, 0);
 }
+
+/// A copy into a buffer that held another program (`Stmt::clone_from`, as the completer copies a
+/// candidate per search seed) equals the source, whatever the buffer's shape was.
+#[test]
+fn clone_into_a_used_buffer_is_the_source() {
+    let lit = |inst: u16, negated: bool| Lit { inst, negated };
+    let post = Abs::of_state(0b101, 3);
+    let a = vec![
+        Stmt::While {
+            cond: lit(1, true),
+            body: vec![
+                Stmt::Act {
+                    action: 3,
+                    pre: Abs::of_state(0b010, 3),
+                    post,
+                },
+                Stmt::If {
+                    cond: lit(0, false),
+                    then: vec![act(1), Stmt::Hole(HoleKind::Branch)],
+                    otherwise: vec![act(2)],
+                },
+            ],
+        },
+        Stmt::Hole(HoleKind::Block),
+    ];
+    let b = vec![
+        Stmt::If {
+            cond: lit(4, true),
+            then: vec![act(0)],
+            otherwise: vec![],
+        },
+        Stmt::While {
+            cond: lit(2, false),
+            body: vec![act(5), act(6), act(7), Stmt::Hole(HoleKind::Unit)],
+        },
+        act(9),
+    ];
+    for (source, buffer) in [(&a, &b), (&b, &a), (&a, &a), (&b, &vec![])] {
+        let mut copy = buffer.clone();
+        source.as_slice().clone_into(&mut copy);
+        assert_eq!(&copy, source);
+        let mut copy = buffer.clone();
+        copy.clone_from(source);
+        assert_eq!(&copy, source);
+    }
+}

@@ -373,6 +373,23 @@ impl Domain for Karel {
         }
     }
 
+    /// The four predicates at once (none takes arguments): one bit per predicate id, then one
+    /// per instance.
+    #[inline]
+    fn predicate_bits(&self, instances: &[(Id, crate::ir::Args)]) -> u64 {
+        let b = &self.board;
+        let values = u64::from(!b.wall(b.neighbour(0))) << FRONT_IS_CLEAR
+            | u64::from(!b.wall(b.neighbour(3))) << LEFT_IS_CLEAR
+            | u64::from(!b.wall(b.neighbour(1))) << RIGHT_IS_CLEAR
+            | u64::from(b.count(b.hero) > 0) << PRESENT;
+        let mut bits = 0u64;
+        let instances = instances.get(..64).unwrap_or(instances);
+        for (i, (pred, _)) in instances.iter().enumerate() {
+            bits |= (values >> pred.min(&63) & 1) << i;
+        }
+        bits
+    }
+
     #[inline]
     fn skill(&mut self, skill: Id, _args: &[Id]) -> f64 {
         if self.stop.is_some() || self.steps > self.max_steps {

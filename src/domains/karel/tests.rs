@@ -898,3 +898,58 @@ fn throughput() {
     let secs = start.elapsed().as_secs_f64();
     println!("episodes: {:.1} M steps/s", steps as f64 / secs / 1e6);
 }
+
+/// `predicate_bits` (the synthesizer's abstract state, all four predicates at once) agrees with
+/// `predicate` instance by instance, in every task's worlds along a walk of every skill, also for
+/// repeated instances and an id that is no predicate.
+#[test]
+fn predicate_bits_agree_with_each_predicate() {
+    let names = ["frontIsClear", "leftIsClear", "rightIsClear", "present"];
+    let mut instances: Vec<(Id, crate::ir::Args)> = names
+        .iter()
+        .map(|n| (pid(n), crate::ir::Args::default()))
+        .collect();
+    assert!(
+        instances.iter().all(|(p, _)| *p != Id::MAX),
+        "{instances:?}"
+    );
+    instances.push((instances[1].0, crate::ir::Args::default()));
+    instances.push((40, crate::ir::Args::default()));
+    instances.push((instances[3].0, crate::ir::Args::default()));
+    let skills = [
+        "move",
+        "turnLeft",
+        "move",
+        "put",
+        "turnRight",
+        "pickUp",
+        "move",
+    ];
+    let mut seen = std::collections::HashSet::new();
+    for task in Task::ALL {
+        for seed in 0..20 {
+            let mut k = Karel::new(task);
+            k.reset_seed(seed);
+            for step in 0..60 {
+                let expected = instances
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, (p, _))| k.predicate(*p, &[]))
+                    .fold(0u64, |bits, (i, _)| bits | 1 << i);
+                assert_eq!(
+                    k.predicate_bits(&instances),
+                    expected,
+                    "{task:?} seed {seed}"
+                );
+                seen.insert(expected);
+                if k.status().is_some() {
+                    break;
+                }
+                let s = sid(skills[(step + seed as usize) % skills.len()]);
+                k.skill(s, &[]);
+            }
+        }
+    }
+    // The walks reach many abstract states, not one.
+    assert!(seen.len() > 10, "{}", seen.len());
+}
