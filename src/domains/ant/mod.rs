@@ -129,6 +129,8 @@ pub struct Frame {
     pub heading: Heading,
     pub moves: u64,
     pub reached: bool,
+    /// The quadruped's legs (`None` for the planar robot).
+    pub posture: Option<quadruped::Posture>,
 }
 
 /// An ant maze episode.
@@ -320,6 +322,10 @@ impl Ant {
             heading: self.heading,
             moves: self.moves,
             reached: self.reached,
+            posture: match &self.body {
+                Body::Quadruped(q) => Some(q.posture()),
+                Body::Planar(_) => None,
+            },
         }
     }
 

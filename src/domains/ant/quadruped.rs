@@ -59,7 +59,7 @@ pub const FRAME_SKIP: usize = 5;
 pub const FLIP_UP_Z: f64 = 0.3;
 
 /// The torso ball's radius and the legs' capsules' radius.
-const TORSO_R: f32 = 0.25;
+pub(crate) const TORSO_R: f32 = 0.25;
 const LEG_R: f32 = 0.08;
 /// The torso's centre above the floor at the start.
 const TORSO_Z: f32 = 0.75;
@@ -73,6 +73,14 @@ const WALL_HEIGHT: f32 = 1.0;
 
 const HIP_RANGE: f64 = 30.0 * PI / 180.0;
 const ANKLE_RANGE: (f64, f64) = (30.0 * PI / 180.0, 70.0 * PI / 180.0);
+
+/// The quadruped in one recorded frame (world coordinates, metres): the torso's height, and per
+/// leg the hip, the knee (the ankle joint) and the foot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Posture {
+    pub z: f32,
+    pub legs: [[[f32; 3]; 3]; 4],
+}
 
 /// A gait's parameters (the tuning is in `bench/ant.md`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -479,6 +487,17 @@ impl Quadruped {
 
     pub fn physics_steps(&self) -> u64 {
         self.steps
+    }
+
+    /// The torso's height and the legs' joints, as the 3-D view of a recorded frame draws them.
+    pub fn posture(&self) -> Posture {
+        let legs = self
+            .legs()
+            .map(|leg| leg.map(|(x, y, z)| [x as f32, y as f32, z as f32]));
+        Posture {
+            z: self.height() as f32,
+            legs,
+        }
     }
 
     /// The world positions of the robot's capsules' end points: per leg the hip, the knee (the

@@ -152,11 +152,11 @@ pub fn svg(ant: &Ant, frames: &[Frame], animate: bool) -> String {
     let px = |x: f64| (x - b.x0) * SCALE;
     let py = |y: f64| (b.y1 - y) * SCALE;
     let mut s = String::new();
+    let legged = frames.iter().any(|f| f.posture.is_some()) || ant.frame().posture.is_some();
+    let total = h + 20.0 + if legged { PANEL_H } else { 0.0 };
     let _ = writeln!(
         s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{:.0}" viewBox="0 0 {w:.1} {:.1}">"#,
-        h + 20.0,
-        h + 20.0
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{total:.0}" viewBox="0 0 {w:.1} {total:.1}">"#
     );
     let _ = writeln!(s, r##"<rect width="100%" height="100%" fill="#fafafa"/>"##);
     for a in &ant.maze().areas {
@@ -306,6 +306,150 @@ pub fn svg(ant: &Ant, frames: &[Frame], animate: bool) -> String {
             "not reached"
         }
     );
+    if legged {
+        legs_view(&mut s, frames, now, animate, w.min(PANEL_W), h + 20.0);
+    }
     s.push_str("</svg>\n");
     s
+}
+
+/// The 3-D view's panel under the maze: its height, and its width at most [px].
+const PANEL_H: f64 = 200.0;
+const PANEL_W: f64 = 300.0;
+/// Pixels per metre in the 3-D view, and the camera's elevation above the floor [rad]; the camera
+/// looks along +y at the torso.
+const VIEW_SCALE: f64 = 80.0;
+const ELEVATION: f64 = 30.0 * std::f64::consts::PI / 180.0;
+/// At most this many key frames of the legs in an animated 3-D view.
+const LEG_KEYS: usize = 1500;
+
+/// The quadruped seen from −y, 30° above the floor, following its torso: the floor under it, the
+/// legs' shadows, the legs (hip, knee, foot) and the torso; animated with the trajectory.
+fn legs_view(s: &mut String, frames: &[Frame], now: Frame, animate: bool, w: f64, top: f64) {
+    let Some(pose) = now.posture else {
+        return;
+    };
+    let (cx, ground) = (w / 2.0, top + PANEL_H - 70.0);
+    let (sin, cos) = ELEVATION.sin_cos();
+    // A point relative to the torso's (x, y), as drawn.
+    let project = |f: &Frame, p: [f32; 3]| -> (f64, f64) {
+        let (dx, dy, z) = (
+            f64::from(p[0]) - f.x,
+            f64::from(p[1]) - f.y,
+            f64::from(p[2]),
+        );
+        (
+            cx + dx * VIEW_SCALE,
+            ground - (z * cos + dy * sin) * VIEW_SCALE,
+        )
+    };
+    let leg_points = |f: &Frame, pose: &super::quadruped::Posture, k: usize, shadow: bool| {
+        let torso = [f.x as f32, f.y as f32, if shadow { 0.0 } else { pose.z }];
+        let mut pts = String::new();
+        for p in std::iter::once(torso).chain(pose.legs[k]) {
+            let p = if shadow { [p[0], p[1], 0.0] } else { p };
+            let (u, v) = project(f, p);
+            let _ = write!(pts, "{u:.1},{v:.1} ");
+        }
+        pts.trim_end().to_string()
+    };
+    let _ = writeln!(
+        s,
+        r##"<rect x="0" y="{top:.1}" width="{w:.1}" height="{PANEL_H:.1}" fill="#f0f0f0" stroke="#ccc"/>"##
+    );
+    // The floor around the torso: a square of 2.4 m with lines every 0.4 m.
+    for i in -3..=3 {
+        let d = f64::from(i) * 0.4;
+        let (a, b) = (
+            project(&now, [(now.x + d) as f32, (now.y - 1.2) as f32, 0.0]),
+            project(&now, [(now.x + d) as f32, (now.y + 1.2) as f32, 0.0]),
+        );
+        let (c, e) = (
+            project(&now, [(now.x - 1.2) as f32, (now.y + d) as f32, 0.0]),
+            project(&now, [(now.x + 1.2) as f32, (now.y + d) as f32, 0.0]),
+        );
+        for ((x1, y1), (x2, y2)) in [(a, b), (c, e)] {
+            let _ = writeln!(
+                s,
+                r##"<line x1="{x1:.1}" y1="{y1:.1}" x2="{x2:.1}" y2="{y2:.1}" stroke="#d4d4d4"/>"##
+            );
+        }
+    }
+    // Key frames of the animation: every frame's time as the trajectory's, at most LEG_KEYS.
+    let posed: Vec<(usize, &Frame)> = frames
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.posture.is_some())
+        .collect();
+    let animated = animate && frames.len() > 1 && posed.len() > 1;
+    let stride = posed.len().div_ceil(LEG_KEYS).max(1);
+    let keys: Vec<(usize, &Frame)> = posed.iter().copied().step_by(stride).collect();
+    let dur = frames.len() as f64 * FRAME_S + 1.0;
+    let hold = (frames.len() as f64 * FRAME_S) / dur;
+    let times: String = keys
+        .iter()
+        .map(|(k, _)| format!("{:.5}", *k as f64 / (frames.len() - 1).max(1) as f64 * hold))
+        .chain(std::iter::once("1".to_string()))
+        .collect::<Vec<_>>()
+        .join(";");
+    let animation = |s: &mut String, attr: &str, value: &dyn Fn(&Frame) -> String| {
+        if !animated {
+            return;
+        }
+        let values: Vec<String> = keys
+            .iter()
+            .map(|(_, f)| value(f))
+            .chain(std::iter::once(value(&now)))
+            .collect();
+        let _ = write!(
+            s,
+            r#"<animate attributeName="{attr}" calcMode="discrete" values="{}" keyTimes="{times}" dur="{dur:.2}s" fill="freeze"/>"#,
+            values.join(";")
+        );
+    };
+    // The legs behind the torso (away from the camera) first, then the torso, then the others.
+    let behind = |k: usize| pose.legs[k][0][1] as f64 > now.y;
+    let draw_leg = |s: &mut String, k: usize, shadow: bool| {
+        let style = if shadow {
+            r##"stroke="#000" stroke-opacity="0.12" stroke-width="10""##
+        } else {
+            r##"stroke="#b07818" stroke-width="11""##
+        };
+        let _ = write!(
+            s,
+            r#"<polyline points="{}" fill="none" {style} stroke-linecap="round" stroke-linejoin="round">"#,
+            leg_points(&now, &pose, k, shadow)
+        );
+        animation(s, "points", &|f: &Frame| match &f.posture {
+            Some(p) => leg_points(f, p, k, shadow),
+            None => String::new(),
+        });
+        s.push_str("</polyline>\n");
+    };
+    for k in 0..4 {
+        draw_leg(s, k, true);
+    }
+    for k in (0..4).filter(|&k| behind(k)) {
+        draw_leg(s, k, false);
+    }
+    let torso_y = |f: &Frame| {
+        let z = f.posture.map_or(0.0, |p| p.z);
+        format!("{:.1}", project(f, [f.x as f32, f.y as f32, z]).1)
+    };
+    let _ = write!(
+        s,
+        r##"<circle cx="{cx:.1}" cy="{}" r="{:.1}" fill="#f4a62a" stroke="#8a5a00">"##,
+        torso_y(&now),
+        f64::from(super::quadruped::TORSO_R) * VIEW_SCALE
+    );
+    animation(s, "cy", &torso_y);
+    s.push_str("</circle>\n");
+    for k in (0..4).filter(|&k| !behind(k)) {
+        draw_leg(s, k, false);
+    }
+    let _ = writeln!(
+        s,
+        r##"<text x="4" y="{:.1}" font-family="monospace" font-size="11" fill="#555">quadruped from -y, 30° up; 0.4 m squares</text>"##,
+        top + PANEL_H - 6.0
+    );
 }

@@ -618,3 +618,43 @@ fn a_flipped_quadruped_fails() {
     }
     assert_eq!(f.status(), Some(Termination::Fuel));
 }
+
+/// The quadruped's recorded frames carry its legs, and its pictures add the 3-D view: the legs
+/// stand below the torso with the feet near the floor, and the animated view moves them with the
+/// trajectory. The planar robot's pictures have no such view.
+#[test]
+fn quadruped_pictures_show_the_legs() {
+    let mut a = Ant::new(Task::AntU).with_body(BodyKind::Quadruped);
+    a.set_recording(true);
+    a.reset_seed(2);
+    for _ in 0..40 {
+        a.skill(MOVE, &[]);
+    }
+    let f = a.frames();
+    assert_eq!(f.len(), 41);
+    let pose = f
+        .last()
+        .and_then(|f| f.posture)
+        .expect("a quadruped frame has its pose");
+    for leg in pose.legs {
+        let [hip, knee, foot] = leg;
+        assert!(foot[2] < knee[2] && foot[2] < hip[2], "{leg:?}");
+        assert!(foot[2] < 0.25, "the foot near the floor: {leg:?}");
+    }
+    assert!(pose.z > 0.3, "the torso stands: {}", pose.z);
+    // The legs move between frames.
+    assert_ne!(f[10].posture, f[11].posture);
+    let still = render::svg(&a, f, false);
+    assert!(still.contains("quadruped from -y"), "{still}");
+    // Four legs and their four shadows.
+    assert_eq!(still.matches("<polyline points").count(), 1 + 8);
+    let moving = render::svg(&a, f, true);
+    assert_eq!(moving.matches(r#"attributeName="points""#).count(), 8);
+    assert!(moving.contains(r#"attributeName="cy""#));
+    let mut p = Ant::new(Task::AntU);
+    p.set_recording(true);
+    p.reset_seed(2);
+    p.skill(MOVE, &[]);
+    assert!(p.frames().iter().all(|f| f.posture.is_none()));
+    assert!(!render::svg(&p, p.frames(), true).contains("quadruped from -y"));
+}
