@@ -124,8 +124,8 @@ pub struct SynthArgs {
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub sequence_first: Option<bool>,
     /// The tree search tries unvisited sketches in the order of the reward their newest loop's
-    /// condition earned as a sketch's only loop, the artifact's `cond_cost` (default true for
-    /// Karel, false elsewhere; `regus` and `sket+enum-r` only).
+    /// condition earned as a sketch's only loop, the artifact's `cond_cost` (default false; true
+    /// for doorKey; `regus` and `sket+enum-r` only).
     #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
     pub condition_prior: Option<bool>,
     /// A round after the first completes the last round's sketch before searching the tree

@@ -77,12 +77,6 @@ pub fn config(task: Task) -> Config {
         seeds: if task == Task::Harvester { 1 } else { 5 },
         checks: if task == Task::Harvester { 0 } else { 50 },
         keep_sketch: true,
-        // Unvisited sketches in the order their newest loop's condition earned as a sketch's
-        // only loop (the artifact's `cond_cost`, which it uses for doorKey): on every Karel task
-        // (search seeds 0..9, 10 s, two PPO trainings on the machine: cleanHouse 0.14 s on
-        // average instead of 0.33, seeder 7 of 10 either way in 4.7 s instead of 5.6, maze
-        // 10 of 10 either way, its slowest seed 6.1 s instead of 1.3; bench/synth.md).
-        condition_prior: true,
         params,
         ..Config::default()
     };
@@ -107,9 +101,10 @@ pub fn config(task: Task) -> Config {
 ///   sketch);
 /// - one skill call between two loops (`unit_between_loops`; the artifact asks for a unit hole
 ///   before every loop, `set_unit`, and loses it to a bug in its settings);
-/// - the tree search tries loops in sequence before loops in loops (`sequence_first`; with the
-///   Karel default `condition_prior`: 9 rollouts instead of 16, 603 s with `sequence_first`
-///   alone);
+/// - the tree search tries loops in sequence before loops in loops (`sequence_first`), and
+///   unvisited sketches in the order their newest loop's condition earned alone
+///   (`condition_prior`, the artifact's `cond_cost`): 9 rollouts instead of 16 (603 s with
+///   `sequence_first` alone);
 /// - 150,000 pops for a sketch with two loops (the right one took 122,000) and 1000 check seeds
 ///   (with 50, a program that passes them still fails 2–3% of the held-out seeds: the search
 ///   tries thousands and keeps the first that passes).
@@ -118,6 +113,7 @@ pub fn door_key(mut cfg: Config) -> Config {
     cfg.checks = 1000;
     cfg.unit_between_loops = true;
     cfg.sequence_first = true;
+    cfg.condition_prior = true;
     cfg.params.pops_multi_loop = 150_000;
     cfg.params.stage_pops = Some(20_000);
     cfg.params.subgoal_top_level = true;
