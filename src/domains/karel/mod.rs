@@ -373,15 +373,13 @@ impl Domain for Karel {
         }
     }
 
-    /// The four predicates at once (none takes arguments): one bit per predicate id, then one
+    /// The four predicates once each (none takes arguments): one bit per predicate id, then one
     /// per instance.
     #[inline]
     fn predicate_bits(&self, instances: &[(Id, crate::ir::Args)]) -> u64 {
-        let b = &self.board;
-        let values = u64::from(!b.wall(b.neighbour(0))) << FRONT_IS_CLEAR
-            | u64::from(!b.wall(b.neighbour(3))) << LEFT_IS_CLEAR
-            | u64::from(!b.wall(b.neighbour(1))) << RIGHT_IS_CLEAR
-            | u64::from(b.count(b.hero) > 0) << PRESENT;
+        let values = [FRONT_IS_CLEAR, LEFT_IS_CLEAR, RIGHT_IS_CLEAR, PRESENT]
+            .into_iter()
+            .fold(0u64, |v, p| v | u64::from(self.predicate(p, &[])) << p);
         let mut bits = 0u64;
         let instances = instances.get(..64).unwrap_or(instances);
         for (i, (pred, _)) in instances.iter().enumerate() {
