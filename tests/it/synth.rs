@@ -899,7 +899,8 @@ fn the_synthesizers_runs_agree_with_the_interpreter_on_ant() {
 
 /// The same agreement on Fetch, where the synthesizer copies physics mid-run: the artifact's
 /// pick-and-place, a search's partial program (it drops what it holds), and a loop without a skill
-/// (the stall guard), on 12 seeds with and without the slip.
+/// (the stall guard), on seeds 0..8 with and without the slip (the artifact's program runs out of
+/// fuel on seed 7 with the slip).
 #[test]
 fn the_synthesizers_runs_agree_with_the_interpreter_on_fetch() {
     use regusc::domains::fetch::{Fetch, Task as FTask, FETCH};
@@ -929,7 +930,7 @@ fn the_synthesizers_runs_agree_with_the_interpreter_on_fetch() {
         let sk = synth::sketch_from_ir(&p, &vocab).expect("in the synthesizer's language");
         let table = vocab.table();
         for task in [FTask::PickAndPlace, FTask::PickAndPlaceNoSlip] {
-            for seed in 0..6 {
+            for seed in 0..8 {
                 let mut d = Fetch::new(task);
                 d.reset_seed(seed);
                 let t =

@@ -1,8 +1,10 @@
 //! The Fetch scene on rapier3d: a table, a 5 cm block, an optional L-shaped hook and bumps, and the
 //! Fetch end effector as gymnasium-robotics drives it (`regus-other-domains.md` §3).
 //!
-//! - **The gripper** is a kinematic palm (the grip site is its origin) with two dynamic finger pads
-//!   on prismatic joints. One env step takes a 4-D action clipped to [−1, 1]: the mocap target is
+//! - **The gripper** is a palm (the grip site is its origin) with two dynamic finger pads on
+//!   slide joints: each pad's rotations are locked and its joint locks only the two other linear
+//!   axes, as MuJoCo's slide joints allow no rotation (a prismatic joint's soft angular rows let
+//!   the pads turn a little, and cost a third of the solver's time). One env step takes a 4-D action clipped to [−1, 1]: the mocap target is
 //!   put 0.05 m × the first three components from where the gripper is (gymnasium-robotics'
 //!   `reset_mocap2body_xpos`, then `mocap_pos += delta`), and MuJoCo's soft weld (solref 0.02, 1)
 //!   drags the gripper toward it: a critically damped spring, ẍ = 2500·(target − x) − 100·ẋ.
@@ -214,6 +216,7 @@ impl Scene {
             let pad = phys.bodies.insert(
                 RigidBodyBuilder::dynamic()
                     .translation(v(centre))
+                    .lock_rotations()
                     .gravity_scale(0.0)
                     .can_sleep(false),
             );
@@ -224,17 +227,26 @@ impl Scene {
                 &mut phys.bodies,
             );
             let axis = Vector::new(0.0, side as f32, 0.0);
-            let joint = PrismaticJointBuilder::new(axis)
+            // The slide: the joint frame's x is `axis`; y and z are locked, the rotations are
+            // locked on both bodies.
+            let joint = GenericJointBuilder::new(JointAxesMask::LIN_Y | JointAxesMask::LIN_Z)
+                .local_axis1(axis)
+                .local_axis2(axis)
                 .local_anchor1(Vector::new(
                     0.0,
                     (side * (FACE_AT_ZERO + PAD_HALF[1])) as f32,
                     pad_z as f32,
                 ))
                 .local_anchor2(Vector::ZERO)
-                .limits([0.0, FINGER_MAX as f32])
-                .motor_model(MotorModel::ForceBased)
-                .motor_position(FINGER_MAX as f32, FINGER_KP as f32, FINGER_KD as f32)
-                .motor_max_force(FINGER_MAX_FORCE as f32)
+                .limits(JointAxis::LinX, [0.0, FINGER_MAX as f32])
+                .motor_model(JointAxis::LinX, MotorModel::ForceBased)
+                .motor_position(
+                    JointAxis::LinX,
+                    FINGER_MAX as f32,
+                    FINGER_KP as f32,
+                    FINGER_KD as f32,
+                )
+                .motor_max_force(JointAxis::LinX, FINGER_MAX_FORCE as f32)
                 .contacts_enabled(false);
             fingers[k] = phys.joints.insert(palm, pad, joint, true);
             pads[k] = pad;

@@ -262,8 +262,9 @@ fn squeeze(yaw: f64) -> (Vec<f64>, bool, bool, f64) {
 /// 40° (`bench/fetch/squeeze.py`; the table in `bench/fetch.md`). rapier's exact Coulomb friction
 /// (μ 1) does so only for small turns: from 20° the pads stay on the block's corners, `gripperOpen()`
 /// keeps holding and the artifact's program closes forever. That jam is the measured cause of the
-/// slip-0.2 gap to MuJoCo (36 of rapier's 57 failures on seeds 0..300, none of MuJoCo's 25). The
-/// second half pins the deviation: when it fails, the jam is gone and `bench/fetch.md` is stale.
+/// slip-0.2 gap to MuJoCo (29 of rapier's 46 failures on seeds 0..300, none of MuJoCo's 25). The
+/// second half pins the deviation (the pads stop on the corners and the block is not squared
+/// up): when it fails, the jam is gone and `bench/fetch.md` is stale.
 #[test]
 fn a_turned_block_is_grasped_as_in_mujoco_up_to_10_degrees_and_jams_from_20() {
     for yaw in [0.0, 10.0] {
@@ -273,7 +274,7 @@ fn a_turned_block_is_grasped_as_in_mujoco_up_to_10_degrees_and_jams_from_20() {
     for yaw in [20.0, 30.0, 40.0] {
         let (fingers, open, grasped, end) = squeeze(yaw);
         assert!(
-            open && !grasped && (end - yaw).abs() < 5.0,
+            open && !grasped && end > 5.0 && end < 85.0,
             "yaw {yaw}: fingers {fingers:.4?}, turned to {end:.1}: the known jam is gone"
         );
     }
