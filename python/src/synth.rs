@@ -54,6 +54,7 @@ const OPTIONS: &[&str] = &[
     "horizons",
     "strategy",
     "sketch",
+    "start_sketch",
     "threads",
 ];
 
@@ -401,6 +402,11 @@ fn apply(
             }
             "strategy" => cfg.strategy = strategy(&get::<String>(&key, &v, "a str")?)?,
             "sketch" => sketch = Some(get::<String>(&key, &v, "the source of a sketch")?),
+            "start_sketch" => {
+                if !get::<bool>(&key, &v, b)? {
+                    cfg.start_sketch = None;
+                }
+            }
             "threads" => {
                 let t: usize = get(&key, &v, n)?;
                 if t == 0 {
@@ -466,7 +472,13 @@ where
     if let Some(narrow) = cfg.vocabulary {
         vocab = narrow.narrow(&vocab).map_err(PyValueError::new_err)?;
     }
-    if let Some(text) = sketch {
+    // Without a sketch of its own, the ReGuS search completes the domain's start sketch (Fetch:
+    // the artifact's), as `regusc synth` does; `start_sketch=False` searches the tree instead.
+    let start = (cfg.strategy == Strategy::Regus)
+        .then_some(cfg.start_sketch)
+        .flatten()
+        .map(str::to_string);
+    if let Some(text) = sketch.or(start) {
         cfg.sketch = Some(sketch_of(py, info.name, &text, &vocab)?);
     }
     let cancel = Arc::new(AtomicBool::new(false));

@@ -112,6 +112,17 @@ def test_sketch_option():
     assert not kept.found and kept.programs_evaluated > 0
 
 
+def test_fetch_starts_from_the_artifacts_sketch():
+    # A budget too small to find anything: the best program is the start sketch with its hole
+    # filled by nothing, unless start_sketch=False asks for the tree search.
+    small = dict(rollouts=1, pops=5, rounds=1, holdout=10)
+    started = regusc.synth(env="fetch", task="pickAndPlace", **small)
+    assert not started.found
+    assert "while (not atGoal(block)) {" in started.source and "    idle();\n}" in started.source
+    tree = regusc.synth(env="fetch", task="pickAndPlace", start_sketch=False, **small)
+    assert "while (not atGoal(block))" not in tree.source
+
+
 def test_a_sketch_the_synthesizer_cannot_complete_is_a_compile_error():
     bad = "import karel;\nwhile (frontIsClear() and leftIsClear()) {\n    ??\n}\n"
     with pytest.raises(regusc.CompileError) as e:

@@ -206,6 +206,11 @@ pub struct SynthArgs {
     /// Complete this sketch (a program with `??` holes) instead of searching for one.
     #[arg(long, value_name = "FILE")]
     pub sketch: Option<PathBuf>,
+    /// Without `--sketch`, complete the domain's start sketch where it has one (Fetch: the
+    /// artifact's `while (not atGoal(block)) { ?? idle(); }`) (default true; false: the tree
+    /// search over sketches, as for the other domains). The ReGuS strategy only.
+    #[arg(long, value_name = "BOOL", num_args = 0..=1, default_missing_value = "true")]
+    pub start_sketch: Option<bool>,
     /// The search: ReGuS, or one of the ablations of the paper's Table 1.
     #[arg(long, value_enum, default_value_t = StrategyArg::Regus)]
     pub strategy: StrategyArg,
@@ -445,17 +450,23 @@ where
             }
         },
     };
-    let sketch = match &a.sketch {
-        None => None,
-        Some(path) => {
+    let start = (a.strategy == StrategyArg::Regus && a.start_sketch.unwrap_or(true))
+        .then_some(defaults.start_sketch)
+        .flatten();
+    let sketch = match (&a.sketch, start) {
+        (None, None) => None,
+        (path, start) => {
             let mut s = Session::with_env(info.name);
             s.options.sketch = true;
-            let id = match s.add_path(path) {
-                Ok(id) => id,
-                Err(d) => {
-                    print_plain(ctx, &d);
-                    return 1;
-                }
+            let id = match path {
+                Some(path) => match s.add_path(path) {
+                    Ok(id) => id,
+                    Err(d) => {
+                        print_plain(ctx, &d);
+                        return 1;
+                    }
+                },
+                None => s.add_source("<the domain's start sketch>", start.unwrap_or_default()),
             };
             let c = s.compile(id);
             if !c.diagnostics.is_empty() {
@@ -550,6 +561,7 @@ where
         larger_search: a.larger_search.unwrap_or(defaults.larger_search),
         rounds: a.rounds,
         sketch,
+        start_sketch: defaults.start_sketch,
         // The artifact reaches doorKey's key (0.5) first, then the target.
         sub_goals: defaults.sub_goals,
         checks: a.checks.unwrap_or(defaults.checks),

@@ -83,6 +83,10 @@ pub struct Config {
     pub enough: Option<f64>,
     /// Complete this sketch instead of searching for one (`regusc synth --sketch`).
     pub sketch: Option<Vec<Stmt>>,
+    /// The sketch `regusc synth` completes when it is given none (`--sketch`), as ReGuS source:
+    /// the artifact's start sketch where its search has one (Fetch:
+    /// `while (not atGoal(block)) { ?? idle(); }`). `None`: the tree search over sketches.
+    pub start_sketch: Option<&'static str>,
     /// Goals below the task's to reach first, in order (doorKey: 0.5, the key).
     pub sub_goals: Vec<f64>,
     /// How many more seeds (`seed + 500`, `seed + 1500`, ...) a program must also reach each goal
@@ -231,6 +235,7 @@ impl Default for Config {
             larger_search: 0,
             rounds: 20,
             sketch: None,
+            start_sketch: None,
             sub_goals: Vec::new(),
             checks: 0,
             unit_holes: false,

@@ -1085,6 +1085,50 @@ fn highway_worlds_pictures_and_diagnostics_through_the_binary() {
     );
 }
 
+/// `regusc synth --env fetch` completes the artifact's start sketch unless told otherwise: with a
+/// budget too small to find anything, the partial program is the sketch with its hole filled by
+/// nothing; `--start-sketch false` searches the tree of sketches from the empty program instead.
+#[test]
+fn fetch_synthesis_starts_from_the_artifacts_sketch() {
+    use crate::support::regusc;
+    let synth = |start: &str| {
+        let out = regusc(&[
+            "synth",
+            "--env",
+            "fetch",
+            "--task",
+            "pickAndPlace",
+            "--rollouts",
+            "1",
+            "--pops",
+            "5",
+            "--rounds",
+            "1",
+            "--holdout",
+            "10",
+            "--start-sketch",
+            start,
+        ]);
+        // Nothing found within the budget: the partial program is written, with exit code 1.
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = String::from_utf8(out.stdout).expect("utf-8");
+        assert!(text.contains("// PARTIAL"), "{text}");
+        text
+    };
+    let started = synth("true");
+    assert!(
+        started.contains("\nwhile (not atGoal(block)) {\n") && started.contains("    idle();\n}"),
+        "{started}"
+    );
+    let tree = synth("false");
+    assert!(!tree.contains("while (not atGoal(block))"), "{tree}");
+}
+
 /// Fetch through the binary: a seed's world file runs as the seed does (the slip's stream is in
 /// the file), the terminal summary and the animated SVG show the episode, a bad world file is a
 /// diagnostic.

@@ -13,6 +13,10 @@
 //! - A branch may merge with the call after its enclosing branch (`Params::merge_after_branch`):
 //!   how the artifact's nested `IF … ELSE`s of `pick.txt` come about (its case 2 leaves a hidden
 //!   copy of the merged `idle` at the end of both sides of each new `IF … ELSE`).
+//! - The search completes the artifact's start sketch, `while (not atGoal(block)) { ?? idle(); }`
+//!   (`Fetch_Script/search.py` and `search_hook.py` start from it), unless `regusc synth` is given
+//!   another (`--sketch`) or none (`--start-sketch false`: the tree search over sketches, which
+//!   found no pick-and-place program in 120 s with search seed 0).
 //! - The artifact accepts a program at 85% success on its evaluation seeds; regusc's rounds of
 //!   held-out validation (each adding a failing held-out seed to the search seeds) end at 95% on
 //!   the 1000 held-out seeds ([`ENOUGH`]): with the slip, a seed can fail whatever the program
@@ -42,6 +46,9 @@ pub const PICK: TaskVocabulary = TaskVocabulary {
     unconditioned: &["idle()"],
 };
 
+/// The artifact's start sketch for every Fetch task.
+pub const START: &str = "while (not atGoal(block)) { ?? idle(); }";
+
 /// The held-out success that ends the rounds: the criterion (the artifact accepts at 85%
 /// for pick-and-place, 90% for the hook).
 pub const ENOUGH: f64 = 0.95;
@@ -57,5 +64,6 @@ pub fn config(task: Task) -> Config {
     };
     c.params.merge_after_branch = true;
     c.enough = Some(ENOUGH);
+    c.start_sketch = Some(START);
     c
 }
