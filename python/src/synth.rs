@@ -474,10 +474,7 @@ where
     }
     // Without a sketch of its own, the ReGuS search completes the domain's start sketch (Fetch:
     // the artifact's), as `regusc synth` does; `start_sketch=False` searches the tree instead.
-    let start = (cfg.strategy == Strategy::Regus)
-        .then_some(cfg.start_sketch)
-        .flatten()
-        .map(str::to_string);
+    let start = cfg.start_for(cfg.strategy).map(str::to_string);
     if let Some(text) = sketch.or(start) {
         cfg.sketch = Some(sketch_of(py, info.name, &text, &vocab)?);
     }

@@ -450,9 +450,9 @@ where
             }
         },
     };
-    let start = (a.strategy == StrategyArg::Regus && a.start_sketch.unwrap_or(true))
-        .then_some(defaults.start_sketch)
-        .flatten();
+    let start = defaults
+        .start_for(a.strategy.into())
+        .filter(|_| a.start_sketch.unwrap_or(true));
     let sketch = match (&a.sketch, start) {
         (None, None) => None,
         (path, start) => {

@@ -218,6 +218,14 @@ impl Config {
     }
 }
 
+impl Config {
+    /// The start sketch a search with `strategy` completes when it is given no sketch of its own:
+    /// [`Config::start_sketch`] for the ReGuS strategy; the ablations search as they are.
+    pub fn start_for(&self, strategy: Strategy) -> Option<&'static str> {
+        self.start_sketch.filter(|_| strategy == Strategy::Regus)
+    }
+}
+
 impl Default for Config {
     fn default() -> Config {
         Config {

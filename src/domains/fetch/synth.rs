@@ -16,7 +16,9 @@
 //! - The search completes the artifact's start sketch, `while (not atGoal(block)) { ?? idle(); }`
 //!   (`Fetch_Script/search.py` and `search_hook.py` start from it), unless `regusc synth` is given
 //!   another (`--sketch`) or none (`--start-sketch false`: the tree search over sketches, which
-//!   found no pick-and-place program in 120 s with search seed 0).
+//!   found no pick-and-place program in 120 s with search seed 0). The hook searched alone, without
+//!   the curriculum's `pickUp`, reaches only the grasp (0.5) either way: in 88 s from the sketch
+//!   (its one rollout done), at the 120 s timeout from the tree.
 //! - The artifact accepts a program at 85% success on its evaluation seeds; regusc's rounds of
 //!   held-out validation (each adding a failing held-out seed to the search seeds) end at 95% on
 //!   the 1000 held-out seeds ([`ENOUGH`]): with the slip, a seed can fail whatever the program

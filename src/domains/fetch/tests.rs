@@ -224,6 +224,15 @@ fn pick_and_place_searches_the_blocks_vocabulary_with_idle_unconditioned() {
     }
     assert!(synth::config(Task::Hook).vocabulary.is_none());
     assert_eq!(synth::config(Task::PickAndPlace).enough, Some(0.95));
+    // Every task starts from the artifact's sketch, with the ReGuS strategy only.
+    for task in Task::ALL {
+        let c = synth::config(task);
+        assert_eq!(
+            c.start_for(crate::synth::Strategy::Regus),
+            Some(synth::START)
+        );
+        assert_eq!(c.start_for(crate::synth::Strategy::EnumR), None);
+    }
 }
 
 /// A flat block right under the open gripper, turned by `yaw` degrees about the vertical; the
