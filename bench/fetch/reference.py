@@ -96,6 +96,45 @@ def tokenize(text: str) -> list[str]:
     return out
 
 
+# regusc's names for the artifact's (stdlib/fetch.regus), so that `--program` also takes a program
+# that regusc printed (comments, `import`, `@pre`/`@post` lines are dropped).
+REGUS_NAMES = {
+    "atGoal": "block_at_goal",
+    "grasped": "block_is_grasped",
+    "aboveGoal": "block_above_goal",
+    "inGripper": "block_inside_gripper",
+    "belowGripper": "block_below_gripper",
+    "gripperOpen": "gripper_are_open",
+    "moveAbove": "move_to_block",
+    "moveDown": "move_down",
+    "moveToGoal": "move_to_goal",
+    "openGripper": "open_gripper",
+    "closeGripper": "close_gripper",
+    "idle": "idle",
+}
+
+
+def from_regus(text: str) -> str:
+    """A pick-and-place program in regusc's syntax, in the artifact's (the block as the one object)."""
+    lines = [ln.split("//")[0] for ln in text.splitlines()]
+    lines = [ln for ln in lines if not re.match(r"\s*(@pre|@post|import\b)", ln)]
+    out = "\n".join(lines)
+    if re.search(r"\b(and|or)\b", out):
+        raise SyntaxError("only single (possibly negated) predicates are supported")
+
+    def call(m):
+        name, arg = m.group(1), m.group(2).strip()
+        if name not in REGUS_NAMES or arg not in ("", "block"):
+            raise SyntaxError(f"not a pick-and-place call: {m.group(0)}")
+        return REGUS_NAMES[name]
+
+    out = re.sub(r"\b([A-Za-z_][A-Za-z_0-9]*)\s*\(([^()]*)\)", call, out)
+    out = re.sub(r"\bnot\s+([a-z_]+)", r"not(\1)", out)
+    for k in ("while", "if", "else"):
+        out = re.sub(rf"\b{k}\b", k.upper(), out)
+    return out
+
+
 class Parser:
     """stmts := stmt* ; stmt := WHILE(cond){stmts} | IF(cond){stmts} [ELSE{stmts}] | skill"""
 
@@ -483,6 +522,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
 
     text = args.program.read_text() if args.program else PICK_AND_PLACE
+    if re.search(r"^\s*import\s+fetch\b", text, re.M):
+        text = from_regus(text)
     prog = Parser(text).program()
     seeds = parse_seeds(args.seeds)
     trace_seeds = set(parse_seeds(args.trace)) if args.trace else set()

@@ -49,7 +49,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub check_annotations: bool,
     /// The robot's body, for domains that have several (ant: `planar`, the default, or
-    /// `quadruped`); overrides a world file's `body` line.
+    /// `quadruped`; fetch: the gripper, `rapier`, the default, or `mujoco`, MuJoCo's fingers); overrides a world file's `body` line.
     #[arg(long, value_name = "BODY")]
     pub body: Option<String>,
     /// Steps per episode instead of the task's (ant: moves; default 800, the artifact's). A
@@ -96,7 +96,7 @@ pub struct EvalArgs {
     #[arg(long, value_name = "N", default_value_t = 16)]
     pub report_episodes: usize,
     /// The robot's body, for domains that have several (ant: `planar`, the default, or
-    /// `quadruped`); overrides the worlds' `body` lines.
+    /// `quadruped`; fetch: the gripper, `rapier`, the default, or `mujoco`, MuJoCo's fingers); overrides the worlds' `body` lines.
     #[arg(long, value_name = "BODY")]
     pub body: Option<String>,
     /// Steps per episode instead of the task's (ant: moves; default 800, the artifact's). A

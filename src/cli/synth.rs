@@ -20,7 +20,7 @@ pub struct SynthArgs {
     #[arg(long, default_value = "karel")]
     pub env: String,
     /// The robot's body, for domains that have several (ant: `planar`, the default, or
-    /// `quadruped`): the search and the validation run with it.
+    /// `quadruped`; fetch: the gripper, `rapier`, the default, or `mujoco`, MuJoCo's fingers): the search and the validation run with it.
     #[arg(long, value_name = "BODY")]
     #[serde(default)]
     pub body: Option<String>,

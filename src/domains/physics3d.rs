@@ -39,6 +39,11 @@ impl Clone for Physics {
 impl Physics {
     /// One step under gravity (−9.81 m/s² along z).
     pub fn step(&mut self) {
+        self.step_with(&());
+    }
+
+    /// One step under gravity with `hooks` (contact modification).
+    pub fn step_with(&mut self, hooks: &dyn PhysicsHooks) {
         self.pipeline.step(
             Vector::new(0.0, 0.0, -9.81),
             &self.params,
@@ -51,7 +56,7 @@ impl Physics {
             &mut self.multibody,
             &mut self.soft,
             &mut self.ccd,
-            &(),
+            hooks,
             &(),
         );
     }

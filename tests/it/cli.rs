@@ -1371,3 +1371,48 @@ fn eval_counts_the_episodes_that_violate_an_annotation() {
         "{text}"
     );
 }
+
+/// `--body mujoco` gives Fetch MuJoCo's fingers (closed at reset, two closes to grasp, the soft
+/// pads' creep) for `eval`: the artifact's program, which opens before it grasps, still succeeds,
+/// while the shipped synthesized pick-and-place program, found with the default gripper (open at
+/// reset, one close to grasp) and never opening before its first `moveDown`, fails every seed,
+/// as it does in MuJoCo (1 of 300, `bench/fetch.md`). An unknown body is a diagnostic.
+#[test]
+fn fetchs_mujoco_gripper_through_the_binary() {
+    use crate::support::regusc;
+    let eval = |prog: &str, body: Option<&str>| -> f64 {
+        let mut args = vec![
+            "eval",
+            prog,
+            "--env",
+            "fetch",
+            "--task",
+            "pickAndPlaceNoSlip",
+            "--seeds",
+            "0..8",
+            "--format",
+            "json",
+        ];
+        if let Some(b) = body {
+            args.extend(["--body", b]);
+        }
+        let out = regusc(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        v["success_rate"].as_f64().expect("success_rate")
+    };
+    let artifact = "programs/fetch/artifact/pickAndPlace.regus";
+    let shipped = "programs/fetch/pickAndPlace.regus";
+    assert!(eval(artifact, Some("mujoco")) >= 0.75);
+    assert!(eval(shipped, None) >= 0.75);
+    assert_eq!(eval(shipped, Some("rapier")), eval(shipped, None));
+    assert_eq!(eval(shipped, Some("mujoco")), 0.0);
+    let out = regusc(&["eval", artifact, "--env", "fetch", "--body", "mujo"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("mujoco") && err.contains("rapier"), "{err}");
+}

@@ -47,6 +47,14 @@ impl Env for fetch::Fetch {
     fn synth_config(task: fetch::Task) -> crate::synth::Config {
         fetch::synth::config(task)
     }
+    fn bodies() -> &'static [&'static str] {
+        &fetch::Gripper::NAMES
+    }
+    fn set_body(&mut self, name: &str) {
+        if let Some(g) = fetch::Gripper::from_name(name) {
+            fetch::Fetch::set_gripper(self, g);
+        }
+    }
     fn set_recording(&mut self, on: bool) {
         fetch::Fetch::set_recording(self, on);
     }

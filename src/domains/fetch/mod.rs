@@ -31,6 +31,7 @@ pub use world::{resolve_task, World, WorldError, WorldErrorKind, WorldSpans};
 use crate::domain::{Domain, DomainInfo, Id, Termination};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+pub use sim::Gripper;
 use sim::{Scene, V3};
 
 /// The Fetch domain's declarations; host ids are positions in these lists.
@@ -177,6 +178,8 @@ pub struct Fetch {
     task: Task,
     world: World,
     scene: Scene,
+    /// The gripper's model (`--body`), kept across resets.
+    gripper: Gripper,
     rng: ChaCha8Rng,
     fuel: u64,
     skills: u64,
@@ -210,6 +213,7 @@ impl Fetch {
             frames: None,
             world,
             scene,
+            gripper: Gripper::Rapier,
         };
         // The fields are seed 0's initial state; only the reward level is left to compute.
         f.reward = f.level();
@@ -240,6 +244,17 @@ impl Fetch {
 
     pub fn bumps(&self) -> &[(V3, V3)] {
         &self.world.bumps
+    }
+
+    /// Use `gripper` from now on; the current episode starts again with it.
+    pub fn set_gripper(&mut self, gripper: Gripper) {
+        self.gripper = gripper;
+        let w = self.world.clone();
+        crate::domain::Domain::reset_state(self, &w);
+    }
+
+    pub fn gripper(&self) -> Gripper {
+        self.gripper
     }
 
     pub fn set_recording(&mut self, on: bool) {
@@ -445,7 +460,7 @@ impl Domain for Fetch {
     }
 
     fn reset_state(&mut self, state: &World) {
-        self.scene = Scene::new(&state.layout());
+        self.scene = Scene::with_gripper(&state.layout(), self.gripper);
         self.world = state.clone();
         self.rng = ChaCha8Rng::seed_from_u64(state.seed);
         self.fuel = state.fuel.unwrap_or(tasks::FUEL);

@@ -20,6 +20,11 @@
 //!   `ctrl_set_action` sets `ctrl = qpos + action` once per step); the joint range is [0, 0.05].
 //!   +1 opens fully, −1 squeezes, 0 holds the fingers where they are.
 //! - **The block** is held by the pads' contact and friction only: nothing welds it to the gripper.
+//! - **Two grippers** ([`Gripper`], `--body`): the default (`rapier`) as above, fingers open at
+//!   reset; `mujoco`, MuJoCo's fingers: closed at reset, a free finger moving at the pace of its
+//!   link and the joint's armature (104 kg along the slide, so a close takes two steps), and the
+//!   pad–block friction's creep ([`CREEP`]). Programs' success with `mujoco` is what they have in
+//!   MuJoCo (`bench/fetch.md`, "Programs in MuJoCo"); the default's is not.
 //!
 //! Positions are reported in MuJoCo's world frame (z up, the table top at 0.4).
 
@@ -62,6 +67,9 @@ const FINGER_KD: f64 = 1_000.0;
 /// squeezes with kp·q ≈ 720 N, and the difference between the two fingers' forces keeps the block
 /// centred. The bound only keeps a pathological contact finite.
 const FINGER_MAX_FORCE: f64 = 5_000.0;
+/// The `mujoco` gripper's pad velocity servo's gain (N·s/m): far above a pad's mass over a
+/// substep, so a free pad reaches the velocity MuJoCo's finger would have.
+const FINGER_SERVO: f64 = 1.0e5;
 /// The weld's spring: stiffness (1/s²) and damping (1/s) per unit mass.
 const WELD_K: f64 = 2500.0;
 const WELD_C: f64 = 100.0;
@@ -85,6 +93,116 @@ const FRICTION: f64 = 1.0;
 /// The contact springs' natural frequency (Hz): stiffer than rapier's default 30 Hz, so that the
 /// pads do not sink into the block (`rapier.md` §3).
 const CONTACT_HZ: f64 = 240.0;
+
+/// MuJoCo's soft friction between a pad and the block, as a slip velocity along the load:
+/// `(1 − d) / (d·b)` seconds times the acceleration the friction holds back. MuJoCo's contact
+/// constraints are soft: the solver cancels only the fraction d (the impedance) of what would
+/// accelerate the contact, and damps what is left with b = 2 / (d_max·timeconst), so a sticking
+/// contact creeps at that velocity. With the pad's and the block's parameters mixed 1:1
+/// (solimp (0.99, 0.99, 0.01) and (0.9, 0.95, 0.001): d 0.945–0.97; solref 0.01 and 0.02:
+/// timeconst 0.015 s), d ≈ 0.96 and b ≈ 137/s. The creep is what squares up a block turned
+/// between the closing pads (its corners carry a large torque), while a held block sags by a few
+/// millimetres per second only. rapier's friction is exact Coulomb: with μ 1 it jams a block
+/// turned by 20° or more for ever (`bench/fetch.md`).
+const CREEP: f64 = (1.0 - 0.96) / (0.96 * (2.0 / (0.97 * 0.015)));
+
+/// The contact hook that gives the pad–block contacts MuJoCo's creep ([`CREEP`]).
+#[derive(Clone, Copy, Debug)]
+struct SoftPads {
+    block: ColliderHandle,
+    pads: [ColliderHandle; 2],
+    /// The solver's step (s): impulses over it are forces.
+    dt: f32,
+}
+
+impl PhysicsHooks for SoftPads {
+    fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
+        let (c1, c2) = (context.collider1, context.collider2);
+        let pair = |a, b| a == self.block && self.pads.contains(&b);
+        let block_first = pair(c1, c2);
+        if !block_first && !pair(c2, c1) {
+            return;
+        }
+        let block_body = if block_first {
+            context.rigid_body1
+        } else {
+            context.rigid_body2
+        };
+        let Some(block) = block_body.and_then(|h| context.bodies.get(h)) else {
+            return;
+        };
+        let com = block.center_of_mass();
+        let mprops = block.mass_properties();
+        let inv_mass = 1.0 / block.mass();
+        let inv_inertia = mprops.effective_world_inv_inertia;
+        let Some(rigid) = context.rigid_mut() else {
+            return;
+        };
+        // The friction impulse on the first body at the last step, over the manifold.
+        let impulse: Vector = rigid
+            .manifold
+            .points
+            .iter()
+            .map(|p| p.data.warmstart_tangent_world)
+            .fold(Vector::ZERO, |a, b| a + b);
+        let n = rigid.solver_contacts.len();
+        if n == 0 || impulse.length_squared() == 0.0 {
+            return;
+        }
+        let force = impulse / self.dt;
+        let centre = rigid
+            .solver_contacts
+            .iter()
+            .map(|c| if block_first { c.anchor1 } else { c.anchor2 })
+            .fold(Vector::ZERO, |a, b| a + b)
+            / n as f32;
+        // The block's inverse effective mass at the manifold's centre along the force.
+        let t = force.normalize();
+        let arm = (centre - com).cross(t);
+        let inv_eff = inv_mass + arm.dot(inv_inertia * arm);
+        // The first body slips along its load, against the friction on it: v1 − v2 = −creep,
+        // which rapier's friction reaches with `tangent_velocity` = +creep.
+        let creep = force * (CREEP as f32 * inv_eff);
+        for c in rigid.solver_contacts.iter_mut() {
+            c.tangent_velocity = creep;
+        }
+    }
+}
+
+/// The gripper's model (`--body`). Both are the palm and two pads on slide joints driven by
+/// MuJoCo's actuator gains; they differ where MuJoCo's finger differs from a rapier body.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Gripper {
+    /// The default, the synthesizer's: the fingers start open, a pad is its link's 4 kg (a close
+    /// grasps the block in one step) and the pads' friction is rapier's exact Coulomb friction.
+    #[default]
+    Rapier,
+    /// MuJoCo's fingers (`bench/fetch.md`, "Programs in MuJoCo"): closed at reset, moving at the
+    /// pace of the link and the joint's armature (104 kg along the slide: a close takes two
+    /// steps), and the pad–block friction's creep ([`CREEP`]). A program's success with it is
+    /// what it has in MuJoCo, within sampling error for five of six programs measured.
+    Mujoco,
+}
+
+impl Gripper {
+    /// The names `--body` takes, the default first.
+    pub const NAMES: [&'static str; 2] = ["rapier", "mujoco"];
+
+    pub fn from_name(name: &str) -> Option<Gripper> {
+        match name {
+            "rapier" => Some(Gripper::Rapier),
+            "mujoco" => Some(Gripper::Mujoco),
+            _ => None,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Gripper::Rapier => "rapier",
+            Gripper::Mujoco => "mujoco",
+        }
+    }
+}
 
 /// How far apart two shapes get a (speculative) contact (m).
 const PREDICTION: f64 = 0.002;
@@ -124,6 +242,14 @@ pub struct Scene {
     fingers: [ImpulseJointHandle; 2],
     block: RigidBodyHandle,
     hook: Option<RigidBodyHandle>,
+    gripper: Gripper,
+    /// The `mujoco` gripper's pad–block creep.
+    soft: SoftPads,
+    /// The `mujoco` gripper: each finger's slide velocity as MuJoCo's finger (link and armature)
+    /// carries it, and whether a closing pad met something (it then squeezes with the actuator's
+    /// position servo until the next opening command).
+    finger_vel: [f64; 2],
+    finger_blocked: [bool; 2],
 
     /// Env steps taken.
     steps: u64,
@@ -146,7 +272,12 @@ fn cuboid(half: V3) -> ColliderBuilder {
 }
 
 impl Scene {
+    /// The scene with the default gripper ([`Gripper::Rapier`]).
     pub fn new(layout: &Layout) -> Scene {
+        Scene::with_gripper(layout, Gripper::Rapier)
+    }
+
+    pub fn with_gripper(layout: &Layout, gripper: Gripper) -> Scene {
         let mut params = IntegrationParameters {
             dt: DT as f32,
             ..IntegrationParameters::default()
@@ -210,8 +341,15 @@ impl Scene {
         let pad_z = PAD_ABOVE_GRIP;
         let mut pads = [palm; 2];
         let mut fingers = [ImpulseJointHandle::invalid(); 2];
+        let mut pad_colliders = [ColliderHandle::invalid(); 2];
+        // MuJoCo's fingers start closed (q = (4e-6, 0), `bench/fetch/NOTES.md`); the default
+        // gripper's start open, which saves a program its first `openGripper()`.
+        let start = match gripper {
+            Gripper::Rapier => FINGER_MAX,
+            Gripper::Mujoco => 0.0,
+        };
         for (k, side) in [1.0f64, -1.0].into_iter().enumerate() {
-            let offset = FACE_AT_ZERO + FINGER_MAX + PAD_HALF[1];
+            let offset = FACE_AT_ZERO + start + PAD_HALF[1];
             let centre = grip + V3::new(0.0, side * offset, pad_z);
             let pad = phys.bodies.insert(
                 RigidBodyBuilder::dynamic()
@@ -221,11 +359,13 @@ impl Scene {
                     .can_sleep(false),
             );
             let volume = 8.0 * PAD_HALF[0] * PAD_HALF[1] * PAD_HALF[2];
-            phys.colliders.insert_with_parent(
-                cuboid(p3(PAD_HALF)).density((FINGER_MASS / volume) as f32),
-                pad,
-                &mut phys.bodies,
-            );
+            let mut collider = cuboid(p3(PAD_HALF)).density((FINGER_MASS / volume) as f32);
+            if gripper == Gripper::Mujoco {
+                collider = collider.active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS);
+            }
+            pad_colliders[k] = phys
+                .colliders
+                .insert_with_parent(collider, pad, &mut phys.bodies);
             let axis = Vector::new(0.0, side as f32, 0.0);
             // The slide: the joint frame's x is `axis`; y and z are locked, the rotations are
             // locked on both bodies.
@@ -242,7 +382,7 @@ impl Scene {
                 .motor_model(JointAxis::LinX, MotorModel::ForceBased)
                 .motor_position(
                     JointAxis::LinX,
-                    FINGER_MAX as f32,
+                    start as f32,
                     FINGER_KP as f32,
                     FINGER_KD as f32,
                 )
@@ -258,7 +398,7 @@ impl Scene {
                 .translation(v(layout.block))
                 .can_sleep(false),
         );
-        phys.colliders.insert_with_parent(
+        let block_collider = phys.colliders.insert_with_parent(
             cuboid(block_half).density((BLOCK_MASS / (8.0 * BLOCK_HALF.powi(3))) as f32),
             block,
             &mut phys.bodies,
@@ -308,12 +448,28 @@ impl Scene {
             fingers,
             block,
             hook,
+            gripper,
+            soft: SoftPads {
+                block: block_collider,
+                pads: pad_colliders,
+                dt: DT as f32,
+            },
+            finger_vel: [0.0; 2],
+            finger_blocked: [false; 2],
             steps: 0,
         }
     }
 
+    pub fn gripper(&self) -> Gripper {
+        self.gripper
+    }
+
     /// One env step with `action` (clipped to [−1, 1]): 20 substeps of 2 ms.
     pub fn step(&mut self, action: [f64; 4]) {
+        if self.gripper == Gripper::Mujoco {
+            self.step_mujoco(action);
+            return;
+        }
         let a = action.map(|x| x.clamp(-1.0, 1.0));
         let target = clamp_reach(self.grip() + V3::new(a[0], a[1], a[2]) * MAX_MOVE);
         let mass = PALM_MASS + 2.0 * FINGER_MASS;
@@ -348,6 +504,89 @@ impl Scene {
             self.phys.step();
         }
         self.steps += 1;
+    }
+
+    /// [`Scene::step`] with the `mujoco` gripper.
+    fn step_mujoco(&mut self, action: [f64; 4]) {
+        let a = action.map(|x| x.clamp(-1.0, 1.0));
+        let target = clamp_reach(self.grip() + V3::new(a[0], a[1], a[2]) * MAX_MOVE);
+        let mass = PALM_MASS + 2.0 * FINGER_MASS;
+        let ctrl = [0, 1].map(|k| (self.finger(k) + a[3]).clamp(0.0, CTRL_MAX));
+        for (k, &c) in ctrl.iter().enumerate() {
+            if c > self.finger(k) {
+                self.finger_blocked[k] = false;
+            }
+        }
+        for _ in 0..SUBSTEPS {
+            let mut palm_acc = V3::zeros();
+            if let Some(b) = self.phys.bodies.get_mut(self.palm) {
+                let x = from(b.translation());
+                let vel = from(b.linvel());
+                palm_acc = (target - x) * WELD_K - vel * WELD_C;
+                b.reset_forces(false);
+                b.add_force(v(palm_acc * mass), true);
+            }
+            self.drive_fingers(ctrl, palm_acc);
+            self.phys.step_with(&self.soft);
+        }
+        self.steps += 1;
+    }
+
+    /// MuJoCo's finger for one substep: the velocity its slide reaches under the actuator
+    /// (`kp·(ctrl − q)`), the joint's damping (implicit, as MuJoCo's Euler step) and the palm's
+    /// acceleration on the link's own 4 kg, against the 104 kg of the link and the armature along
+    /// the slide; the pad's motor drives it to that velocity with at most the force that takes,
+    /// so a free pad moves at MuJoCo's pace (a close from open takes two steps, as there). A
+    /// closing pad that moves at less than half that velocity has met something (the block): it
+    /// then squeezes with the actuator's position servo (MuJoCo's kp and damping, so MuJoCo's
+    /// squeeze) until the next opening command. (Kept on the velocity servo, the contact's and
+    /// the limit's impulses on the 4 kg pad were carried on as if the 104 kg had taken them, and
+    /// the grasp walked off sideways: 3% success, `bench/fetch.md`.)
+    fn drive_fingers(&mut self, ctrl: [f64; 2], palm_acc: V3) {
+        let palm_v = from(self.phys.bodies[self.palm].linvel());
+        for (k, side) in [1.0f64, -1.0].into_iter().enumerate() {
+            let q = self.finger(k);
+            let qd = side * (from(self.phys.bodies[self.pads[k]].linvel()).y - palm_v.y);
+            // The armature's velocity, unless what the pad met (the block, the joint's limit)
+            // stopped it: then it stopped MuJoCo's finger too, with no rebound.
+            let mut w = self.finger_vel[k];
+            if w < -0.01 && qd > 0.5 * w {
+                self.finger_blocked[k] = true;
+            }
+            if self.finger_blocked[k] {
+                self.finger_vel[k] = qd;
+                if let Some(j) = self.phys.joints.get_mut(self.fingers[k], true) {
+                    j.data.set_motor(
+                        JointAxis::LinX,
+                        ctrl[k] as f32,
+                        0.0,
+                        FINGER_KP as f32,
+                        FINGER_KD as f32,
+                    );
+                    j.data
+                        .set_motor_max_force(JointAxis::LinX, FINGER_MAX_FORCE as f32);
+                }
+                continue;
+            }
+            if qd * w <= 0.0 {
+                w = 0.0;
+            } else if qd.abs() < w.abs() {
+                w = qd;
+            }
+            if (q >= FINGER_MAX && w > 0.0) || (q <= 0.0 && w < 0.0) {
+                w = 0.0;
+            }
+            let actuator = FINGER_KP * (ctrl[k] - q) - FINGER_KD * w;
+            let inertial = FINGER_MASS * side * palm_acc.y;
+            let next = w + DT * (actuator - inertial) / (FINGER_INERTIA + DT * FINGER_KD);
+            self.finger_vel[k] = next;
+            let most = actuator.abs() + inertial.abs() + FINGER_MASS * (next - qd).abs() / DT;
+            if let Some(j) = self.phys.joints.get_mut(self.fingers[k], true) {
+                j.data
+                    .set_motor(JointAxis::LinX, 0.0, next as f32, 0.0, FINGER_SERVO as f32);
+                j.data.set_motor_max_force(JointAxis::LinX, most as f32);
+            }
+        }
     }
 
     /// Put the block at rest at `centre`, turned by `yaw` radians about the vertical (for

@@ -239,8 +239,9 @@ fn pick_and_place_searches_the_blocks_vocabulary_with_idle_unconditioned() {
 /// gripper goes down as `moveDown` does and closes ten times (`bench/fetch/squeeze.py` does the
 /// same in MuJoCo). Finger 0 after every close, whether `gripperOpen()` and `grasped(block)` hold
 /// at the end, and the block's yaw then (degrees, modulo 90).
-fn squeeze(yaw: f64) -> (Vec<f64>, bool, bool, f64) {
+fn squeeze(yaw: f64, gripper: Gripper) -> (Vec<f64>, bool, bool, f64) {
     let mut f = Fetch::new(Task::PickAndPlaceNoSlip);
+    f.set_gripper(gripper);
     f.reset_seed(0);
     let g = f.scene().grip();
     let centre = V3::new(g.x, g.y, sim::TABLE_TOP + sim::BLOCK_HALF);
@@ -277,14 +278,71 @@ fn squeeze(yaw: f64) -> (Vec<f64>, bool, bool, f64) {
 #[test]
 fn a_turned_block_is_grasped_as_in_mujoco_up_to_10_degrees_and_jams_from_20() {
     for yaw in [0.0, 10.0] {
-        let (fingers, open, grasped, _) = squeeze(yaw);
+        let (fingers, open, grasped, _) = squeeze(yaw, Gripper::Rapier);
         assert!(!open && grasped, "yaw {yaw}: fingers {fingers:.4?}");
     }
     for yaw in [20.0, 30.0, 40.0] {
-        let (fingers, open, grasped, end) = squeeze(yaw);
+        let (fingers, open, grasped, end) = squeeze(yaw, Gripper::Rapier);
         assert!(
             open && !grasped && end > 5.0 && end < 85.0,
             "yaw {yaw}: fingers {fingers:.4?}, turned to {end:.1}: the known jam is gone"
         );
     }
+}
+
+/// The `mujoco` gripper's pad friction creeps as MuJoCo's soft contacts do (`sim::CREEP`), so
+/// closing squares up a block turned by up to 40° and grasps it, as MuJoCo does
+/// (`bench/fetch/squeeze.py`), where the default gripper jams from 20° (the test above).
+#[test]
+fn the_mujoco_gripper_squares_up_a_turned_block_as_mujoco_does() {
+    for yaw in [0.0, 10.0, 20.0, 30.0, 40.0] {
+        let (fingers, open, grasped, end) = squeeze(yaw, Gripper::Mujoco);
+        assert!(!open && grasped, "yaw {yaw}: fingers {fingers:.4?}");
+        assert!(
+            end.min(90.0 - end) < 3.0,
+            "yaw {yaw}: fingers {fingers:.4?}, turned to {end:.1} only"
+        );
+    }
+}
+
+/// The two grippers' fingers (`--body`): MuJoCo's start closed and take two closes to grasp
+/// (its finger is the 4 kg link and the joint's armature of 100 along the slide:
+/// `bench/fetch/NOTES.md` measures 0.0398 after one close from open and 0.0183 after two); the
+/// default gripper's start open and close in one. Both open in one step.
+#[test]
+fn mujocos_fingers_start_closed_and_close_in_two_steps_the_default_ones_in_one() {
+    let mut f = Fetch::new(Task::PickAndPlaceNoSlip);
+    f.reset_seed(0);
+    assert!(f.predicate(GRIPPER_OPEN, &[]), "default: open at reset");
+    f.skill(CLOSE_GRIPPER, &[]);
+    assert!(
+        !f.predicate(GRIPPER_OPEN, &[]),
+        "default: closed after one close"
+    );
+
+    f.set_gripper(Gripper::Mujoco);
+    assert_eq!(f.gripper(), Gripper::Mujoco);
+    assert!(f.scene().finger(0).abs() < 1e-3, "{}", f.scene().finger(0));
+    assert!(!f.predicate(GRIPPER_OPEN, &[]), "mujoco: closed at reset");
+    f.skill(OPEN_GRIPPER, &[]);
+    let opened = f.scene().finger(0);
+    assert!(
+        opened > 0.035,
+        "mujoco: open after one step (MuJoCo 0.0407): {opened}"
+    );
+    for _ in 0..3 {
+        f.skill(OPEN_GRIPPER, &[]);
+    }
+    f.skill(CLOSE_GRIPPER, &[]);
+    let once = f.scene().finger(0);
+    f.skill(CLOSE_GRIPPER, &[]);
+    let twice = f.scene().finger(0);
+    assert!(
+        (0.035..0.045).contains(&once) && (0.012..0.025).contains(&twice),
+        "mujoco: closing from open (MuJoCo 0.0398, 0.0183): {once:.4}, {twice:.4}"
+    );
+    // A reset keeps the gripper.
+    f.reset_seed(3);
+    assert_eq!(f.gripper(), Gripper::Mujoco);
+    assert!(!f.predicate(GRIPPER_OPEN, &[]));
 }
