@@ -108,15 +108,22 @@ class Program:
     @property
     def warnings(self) -> list[Diagnostic]: ...
     def run(
-        self, task: str | None = None, *, seed: int | None = None, world: str | None = None
+        self,
+        task: str | None = None,
+        *,
+        seed: int | None = None,
+        world: str | None = None,
+        body: str | None = None,
     ) -> RunResult:
-        """Run once from ``seed`` (default 0) or from ``world`` (a world file's text)."""
+        """Run once from ``seed`` (default 0) or from ``world`` (a world file's text);
+        ``body`` as ``regusc run --body`` (ant: planar, quadruped; fetch: rapier, mujoco)."""
     def eval(
         self,
         task: str | None = None,
         *,
         seeds: Iterable[int] | None = None,
         threads: int | None = None,
+        body: str | None = None,
     ) -> EvalResult:
         """Run on every seed (default ``range(1000)``) in parallel, the GIL released."""
 

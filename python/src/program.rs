@@ -174,6 +174,28 @@ fn stem(name: &str) -> &str {
     file.split('.').next().unwrap_or("")
 }
 
+/// `body` checked against the domain's bodies (`Env::bodies`), as `--body` is.
+fn body_of<D: Env>(body: Option<&str>) -> PyResult<Option<&'static str>>
+where
+    D::State: Clone + Send + Sync,
+{
+    let Some(name) = body else {
+        return Ok(None);
+    };
+    let bodies = D::bodies();
+    match bodies.iter().find(|b| **b == name) {
+        Some(b) => Ok(Some(*b)),
+        None if bodies.is_empty() => Err(PyValueError::new_err(format!(
+            "the `{}` domain has one body: drop body=",
+            D::domain_info().name
+        ))),
+        None => Err(PyValueError::new_err(format!(
+            "unknown body `{name}`; the bodies are: {}",
+            bodies.join(", ")
+        ))),
+    }
+}
+
 fn task_of<D: Env>(name: Option<&str>) -> PyResult<Option<D::Task>>
 where
     D::State: Clone + Send + Sync,
@@ -218,10 +240,12 @@ impl Program {
         task: Option<&str>,
         seed: Option<u64>,
         world: Option<&str>,
+        body: Option<&str>,
     ) -> PyResult<RunResult>
     where
         D::State: Clone + Send + Sync,
     {
+        let body = body_of::<D>(body)?;
         let flag = task_of::<D>(task)?;
         let stem = D::task_from_name(stem(&self.name));
         let (mut env, task, seed) = match world {
@@ -247,6 +271,9 @@ impl Program {
                 (D::at_seed(task, seed), task, Some(seed))
             }
         };
+        if let Some(b) = body {
+            env.set_body(b);
+        }
         let program = &self.program;
         let outcome = py.detach(|| eval::run(program, &mut env, Limits::default()));
         Ok(result(&env, &outcome, task, seed))
@@ -258,10 +285,12 @@ impl Program {
         task: Option<&str>,
         seeds: Vec<u64>,
         threads: Option<usize>,
+        body: Option<&str>,
     ) -> PyResult<EvalResult>
     where
         D::State: Clone + Send + Sync,
     {
+        let body = body_of::<D>(body)?;
         let task = task_of::<D>(task)?
             .or_else(|| D::task_from_name(stem(&self.name)))
             .ok_or_else(no_task::<D>)?;
@@ -271,7 +300,13 @@ impl Program {
             seeds
                 .par_iter()
                 .map_init(
-                    || D::new(task),
+                    || {
+                        let mut d = D::new(task);
+                        if let Some(b) = body {
+                            d.set_body(b);
+                        }
+                        d
+                    },
                     |d, &seed| {
                         d.reset_seed(seed);
                         let mut stop = CancelWith(|| cancel.load(Ordering::Relaxed));
@@ -363,40 +398,43 @@ impl Program {
 
     /// Run the program once, from the seeded initial state `seed` (default 0) of `task`, or from
     /// `world`, the text of a world file. `task` defaults to the world's `task` line, else to
-    /// the stem of the program's name. The GIL is released while it runs.
-    #[pyo3(signature = (task=None, *, seed=None, world=None))]
+    /// the stem of the program's name. `body` is the robot's body where the domain has several
+    /// (ant: `"planar"`, `"quadruped"`; fetch: `"rapier"`, `"mujoco"`), as `regusc run --body`.
+    /// The GIL is released while it runs.
+    #[pyo3(signature = (task=None, *, seed=None, world=None, body=None))]
     fn run(
         &self,
         py: Python<'_>,
         task: Option<&str>,
         seed: Option<u64>,
         world: Option<&str>,
+        body: Option<&str>,
     ) -> PyResult<RunResult> {
         if seed.is_some() && world.is_some() {
             return Err(PyValueError::new_err("pass seed= or world=, not both"));
         }
-        regusc::with_env!(self.env(), D => self.run_in::<D>(py, task, seed, world)).unwrap_or_else(
-            || {
+        regusc::with_env!(self.env(), D => self.run_in::<D>(py, task, seed, world, body))
+            .unwrap_or_else(|| {
                 Err(PyValueError::new_err(
                     "the program's domain is not registered",
                 ))
-            },
-        )
+            })
     }
 
     /// Run the program on every seed of `seeds` (default `range(1000)`), in parallel with the GIL
     /// released; the results come in the order of `seeds` and do not depend on `threads`.
-    /// Ctrl-C stops the runs and raises `KeyboardInterrupt`.
-    #[pyo3(signature = (task=None, *, seeds=None, threads=None))]
+    /// Ctrl-C stops the runs and raises `KeyboardInterrupt`. `body` as for `run`.
+    #[pyo3(signature = (task=None, *, seeds=None, threads=None, body=None))]
     fn eval(
         &self,
         py: Python<'_>,
         task: Option<&str>,
         seeds: Option<Vec<u64>>,
         threads: Option<usize>,
+        body: Option<&str>,
     ) -> PyResult<EvalResult> {
         let seeds = seeds.unwrap_or_else(|| (0..1000).collect());
-        regusc::with_env!(self.env(), D => self.eval_in::<D>(py, task, seeds, threads))
+        regusc::with_env!(self.env(), D => self.eval_in::<D>(py, task, seeds, threads, body))
             .unwrap_or_else(|| {
                 Err(PyValueError::new_err(
                     "the program's domain is not registered",

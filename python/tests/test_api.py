@@ -235,3 +235,28 @@ def test_eval_releases_the_gil(programs):
     t.join()
     assert out and out[0].episodes == len(seeds)
     assert count > 10_000
+
+
+def test_body_selects_the_robot_as_the_cli_does(programs):
+    # `regusc eval ... --body mujoco`: the shipped synthesized pick-and-place program grasps with
+    # the default gripper's one close and never opens first, so it fails MuJoCo's fingers; the
+    # artifact's program opens first and succeeds with both (bench/fetch.md).
+    shipped = regusc.compile(read(programs / "fetch/pickAndPlace.regus"), env="fetch")
+    artifact = regusc.compile(read(programs / "fetch/artifact/pickAndPlace.regus"), env="fetch")
+    seeds = range(8)
+    assert shipped.eval("pickAndPlaceNoSlip", seeds=seeds).success_rate == 1.0
+    assert shipped.eval("pickAndPlaceNoSlip", seeds=seeds, body="rapier").success_rate == 1.0
+    assert shipped.eval("pickAndPlaceNoSlip", seeds=seeds, body="mujoco").success_rate == 0.0
+    assert artifact.eval("pickAndPlaceNoSlip", seeds=seeds, body="mujoco").success_rate >= 0.75
+    run = artifact.run("pickAndPlaceNoSlip", seed=3, body="mujoco")
+    assert run.reward == artifact.eval("pickAndPlaceNoSlip", seeds=[3], body="mujoco").rewards[0]
+    # The ant's quadruped is slower per move than the planar robot.
+    ant = regusc.compile(read(programs / "ant/antS.regus"), env="ant")
+    planar = ant.run("antU", seed=0)
+    legged = ant.run("antU", seed=0, body="quadruped")
+    assert legged.steps > planar.steps
+    with pytest.raises(ValueError, match="mujoco"):
+        artifact.run("pickAndPlace", body="mujo")
+    karel = regusc.compile(read(programs / "karel/cleanHouse.regus"), env="karel")
+    with pytest.raises(ValueError, match="one body"):
+        karel.run("cleanHouse", body="planar")
