@@ -1415,4 +1415,52 @@ fn fetchs_mujoco_gripper_through_the_binary() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("mujoco") && err.contains("rapier"), "{err}");
+
+    // A world file's `body` line picks the gripper too, and `--body` overrides it.
+    let dir = crate::support::scratch("cli", "fetch-body");
+    let world = regusc(&[
+        "world",
+        "--env",
+        "fetch",
+        "--task",
+        "pickAndPlaceNoSlip",
+        "--seed",
+        "1",
+    ]);
+    assert!(world.status.success());
+    let text = String::from_utf8(world.stdout).expect("utf-8");
+    assert!(!text.contains("body"), "{text}");
+    let plain = crate::support::write(&dir, "plain.world", &text);
+    let legged = crate::support::write(&dir, "mujoco.world", &format!("{text}body mujoco\n"));
+    let end = |world: &str, body: Option<&str>| -> String {
+        let mut args = vec![
+            "run", shipped, "--env", "fetch", "--world", world, "--format", "json",
+        ];
+        if let Some(b) = body {
+            args.extend(["--body", b]);
+        }
+        let out = regusc(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        v["terminated_by"]
+            .as_str()
+            .expect("terminated_by")
+            .to_string()
+    };
+    assert_eq!(end(&plain, None), "goal");
+    assert_eq!(end(&legged, None), "fuel");
+    assert_eq!(end(&legged, Some("rapier")), "goal");
+    assert_eq!(end(&plain, Some("mujoco")), "fuel");
+    let bad = crate::support::write(&dir, "bad.world", &format!("{text}body gripper\n"));
+    let out = regusc(&["run", shipped, "--env", "fetch", "--world", &bad]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("error[E0420]") && err.contains("mujoco"),
+        "{err}"
+    );
 }

@@ -178,8 +178,9 @@ pub struct Fetch {
     task: Task,
     world: World,
     scene: Scene,
-    /// The gripper's model (`--body`), kept across resets.
-    gripper: Gripper,
+    /// The gripper's model `--body` asks for, kept across resets (else the world's `body`, else
+    /// the default).
+    forced_gripper: Option<Gripper>,
     rng: ChaCha8Rng,
     fuel: u64,
     skills: u64,
@@ -213,7 +214,7 @@ impl Fetch {
             frames: None,
             world,
             scene,
-            gripper: Gripper::Rapier,
+            forced_gripper: None,
         };
         // The fields are seed 0's initial state; only the reward level is left to compute.
         f.reward = f.level();
@@ -246,15 +247,17 @@ impl Fetch {
         &self.world.bumps
     }
 
-    /// Use `gripper` from now on; the current episode starts again with it.
+    /// Use `gripper` from now on, whatever a world names; the current episode starts again with
+    /// it.
     pub fn set_gripper(&mut self, gripper: Gripper) {
-        self.gripper = gripper;
+        self.forced_gripper = Some(gripper);
         let w = self.world.clone();
         crate::domain::Domain::reset_state(self, &w);
     }
 
+    /// The gripper of the current episode.
     pub fn gripper(&self) -> Gripper {
-        self.gripper
+        self.scene.gripper()
     }
 
     pub fn set_recording(&mut self, on: bool) {
@@ -460,7 +463,8 @@ impl Domain for Fetch {
     }
 
     fn reset_state(&mut self, state: &World) {
-        self.scene = Scene::with_gripper(&state.layout(), self.gripper);
+        let gripper = self.forced_gripper.or(state.body).unwrap_or_default();
+        self.scene = Scene::with_gripper(&state.layout(), gripper);
         self.world = state.clone();
         self.rng = ChaCha8Rng::seed_from_u64(state.seed);
         self.fuel = state.fuel.unwrap_or(tasks::FUEL);

@@ -76,6 +76,7 @@ impl Task {
                     goal,
                     hook: None,
                     bumps: Vec::new(),
+                    body: None,
                 }
             }
             Task::Hook | Task::HookBumps => {
@@ -109,6 +110,7 @@ impl Task {
                     goal: HOOK_GOAL,
                     hook: Some(HOOK_START),
                     bumps,
+                    body: None,
                 }
             }
         }

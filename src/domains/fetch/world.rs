@@ -12,6 +12,7 @@
 //! goal 1.35 0.80 0.60          // where the block must go
 //! hook 1.10 0.35 0.415         // optional: the hook's grasp site (it lies along +x, its head toward +y)
 //! bump 1.6 0.9 0.405 0.02 0.02 0.005   // any number: a fixed box on the table (centre, half extents)
+//! body mujoco                  // optional: the gripper, `rapier` (default) or `mujoco`; `--body` overrides it
 //! ```
 //!
 //! Errors use the world-file codes of the other domains: `E0401` unknown directive, `E0402` a second
@@ -19,9 +20,10 @@
 //! an unknown task, `E0411` too large (more than 100 bumps, a fuel above 10⁶), `E0412` no `block`
 //! or `goal` line, `E0413` outside the workspace (a position outside x 0.5..2.5, y −0.5..2, z
 //! 0.4..1.5, a block below the table top, a half extent outside 0.001..0.5), `E0417` a task
-//! mismatch (the world's task is another, or a hook task without a `hook` line).
+//! mismatch (the world's task is another, or a hook task without a `hook` line), `E0420` an
+//! unknown body.
 
-use super::sim::{BLOCK_HALF, TABLE_TOP, V3};
+use super::sim::{Gripper, BLOCK_HALF, TABLE_TOP, V3};
 use super::task::Task;
 use crate::diag::{did_you_mean, Diagnostic, IntoDiagnostic};
 use crate::span::{FileId, Span};
@@ -52,6 +54,8 @@ pub struct World {
     pub hook: Option<V3>,
     /// Fixed boxes: centre and half extents.
     pub bumps: Vec<(V3, V3)>,
+    /// The gripper the world asks for (`None`: the default unless `--body` says otherwise).
+    pub body: Option<Gripper>,
 }
 
 /// Where a parsed world's parts are, for diagnostics after parsing.
@@ -82,6 +86,7 @@ pub enum WorldErrorKind {
         world: Option<Task>,
         requested: Task,
     },
+    BadBody(String),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -122,6 +127,7 @@ impl std::fmt::Display for WorldErrorKind {
                 "task `{}` needs a hook, and the world has none",
                 requested.name()
             ),
+            BadBody(w) => write!(f, "unknown body `{w}`"),
         }
     }
 }
@@ -139,10 +145,11 @@ impl IntoDiagnostic for WorldError {
             Missing(_) => "E0412",
             Outside(_) => "E0413",
             TaskMismatch { .. } => "E0417",
+            BadBody(_) => "E0420",
         };
         let hint = match &self.kind {
             UnknownDirective(_) => {
-                "the directives are `task`, `fuel`, `seed`, `table`, `gripper`, `block`, `goal`, `hook` and `bump`"
+                "the directives are `task`, `fuel`, `seed`, `table`, `gripper`, `block`, `goal`, `hook`, `bump` and `body`"
                     .to_string()
             }
             Duplicate(_) => "keep one of them".into(),
@@ -163,6 +170,7 @@ impl IntoDiagnostic for WorldError {
                 world.name()
             ),
             TaskMismatch { world: None, .. } => "add a line `hook X Y Z`".into(),
+            BadBody(_) => format!("the bodies are: {}", Gripper::NAMES.join(", ")),
         };
         Diagnostic::error(code, self.kind.to_string())
             .with_label(self.span, "here")
@@ -196,6 +204,9 @@ impl World {
         for (c, h) in &self.bumps {
             let _ = writeln!(s, "bump {} {}", point(*c), point(*h));
         }
+        if let Some(b) = self.body {
+            let _ = writeln!(s, "body {}", b.name());
+        }
         s
     }
 
@@ -212,6 +223,7 @@ impl World {
         let mut task: Option<(Task, Span)> = None;
         let mut fuel: Option<u64> = None;
         let mut seed: Option<u64> = None;
+        let mut body: Option<Gripper> = None;
         let mut table: Option<(V3, V3)> = None;
         let mut gripper: Option<V3> = None;
         let mut block: Option<(V3, Word<'_>)> = None;
@@ -296,6 +308,13 @@ impl World {
                         ));
                     }
                     fuel = Some(n);
+                }
+                "body" => {
+                    arity(1, "body", "one name")?;
+                    once(body.is_some(), "body")?;
+                    body = Some(Gripper::from_name(args[0].text).ok_or_else(|| {
+                        err(args[0], WorldErrorKind::BadBody(args[0].text.to_string()))
+                    })?);
                 }
                 "seed" => {
                     arity(1, "seed", "one number")?;
@@ -399,6 +418,7 @@ impl World {
             goal,
             hook,
             bumps,
+            body,
         };
         let spans = WorldSpans {
             file,
