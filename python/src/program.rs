@@ -175,7 +175,7 @@ fn stem(name: &str) -> &str {
 }
 
 /// `body` checked against the domain's bodies (`Env::bodies`), as `--body` is.
-fn body_of<D: Env>(body: Option<&str>) -> PyResult<Option<&'static str>>
+pub(crate) fn body_of<D: Env>(body: Option<&str>) -> PyResult<Option<&'static str>>
 where
     D::State: Clone + Send + Sync,
 {

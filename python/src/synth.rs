@@ -407,6 +407,8 @@ fn apply(
                     cfg.start_sketch = None;
                 }
             }
+            // Read by `synth_in`, which knows the domain's bodies.
+            "body" => {}
             "threads" => {
                 let t: usize = get(&key, &v, n)?;
                 if t == 0 {
@@ -468,6 +470,13 @@ where
     cfg.widen = true;
     cfg.timeout = timeout.map(Duration::from_secs_f64);
     let (sketch, threads) = apply(&mut cfg, options)?;
+    let body: Option<String> = match options.map(|o| o.get_item("body")).transpose()?.flatten() {
+        Some(v) if !v.is_none() => Some(v.extract().map_err(|_| {
+            PyValueError::new_err("option `body` must be a str (the domain's body)")
+        })?),
+        _ => None,
+    };
+    let body = crate::program::body_of::<D>(body.as_deref())?;
     let mut vocab = vocabulary(info)?;
     if let Some(narrow) = cfg.vocabulary {
         vocab = narrow.narrow(&vocab).map_err(PyValueError::new_err)?;
@@ -490,13 +499,20 @@ where
         ),
     };
 
-    let make = |seed: u64| D::synth_start(task, seed);
+    // `body="..."` (as `regusc synth --body`): the search and the validation run with it.
+    let with_body = |mut d: D| {
+        if let Some(b) = body {
+            d.set_body(b);
+        }
+        d
+    };
+    let make = |seed: u64| with_body(D::synth_start(task, seed));
     let validate = |source: &str, seeds: std::ops::Range<u64>| -> Vec<f64> {
         search::validate_with(
             Session::with_env(info.name),
             source,
             seeds,
-            &|| D::new(task),
+            &|| with_body(D::new(task)),
             &|d: &mut D, seed| d.synth_reset(seed),
         )
     };
@@ -527,17 +543,22 @@ where
             &mut result,
             info.name,
             task,
-            regusc::cli::Overrides::default(),
+            regusc::cli::Overrides { body, fuel: None },
             &cfg,
         )
     });
-    let source = regusc::cli::program_text(
+    let mut source = regusc::cli::program_text(
         info.name,
         seed,
         D::task_name(task),
         &result,
         cfg.params.maximize,
     );
+    // As `regusc synth --body`: the header names the body the program was found for.
+    if let Some(b) = body {
+        let at = format!("--seed {seed}`.");
+        source = source.replacen(&at, &format!("--seed {seed} --body {b}`."), 1);
+    }
     let out = SynthResult {
         env: info.name,
         task: D::task_name(task),

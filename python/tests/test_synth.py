@@ -123,6 +123,25 @@ def test_fetch_starts_from_the_artifacts_sketch():
     assert "while (not atGoal(block))" not in tree.source
 
 
+def test_body_is_the_robot_the_search_and_the_validation_run_with(programs):
+    # The shipped pick-and-place program as a sketch without holes: it solves the search seeds
+    # with the default gripper, and not with MuJoCo's fingers (closed at reset, two closes to
+    # grasp), which it was not found for; the header names the body, as `regusc synth --body`.
+    text = (programs / "fetch/pickAndPlace.regus").read_text(encoding="utf-8")
+    sketch = "\n".join(
+        line for line in text.splitlines() if not line.strip().startswith(("@pre", "@post", "//"))
+    )
+    small = dict(rollouts=1, pops=5, rounds=1, holdout=10, sketch=sketch)
+    assert regusc.synth(env="fetch", task="pickAndPlaceNoSlip", **small).found
+    mujoco = regusc.synth(env="fetch", task="pickAndPlaceNoSlip", body="mujoco", **small)
+    assert not mujoco.found
+    assert "--seed 0 --body mujoco`." in mujoco.source.splitlines()[0]
+    with pytest.raises(ValueError, match="rapier, mujoco"):
+        regusc.synth(env="fetch", task="pickAndPlaceNoSlip", body="nope", **small)
+    with pytest.raises(ValueError, match="one body"):
+        regusc.synth(env="karel", task="maze", body="planar", rollouts=1)
+
+
 def test_a_sketch_the_synthesizer_cannot_complete_is_a_compile_error():
     bad = "import karel;\nwhile (frontIsClear() and leftIsClear()) {\n    ??\n}\n"
     with pytest.raises(regusc.CompileError) as e:
