@@ -4,16 +4,13 @@
 //!
 //! `cargo run --release --example fetch_fingers`
 
-use regusc::domains::fetch::sim::{Gripper, Layout, Scene, BLOCK_HALF, TABLE_TOP, V3};
+use regusc::domains::fetch::sim::{Gripper, Layout, Scene};
+use regusc::domains::fetch::Task;
 
+/// Seed 0's scene of pick-and-place: the block lies at least 10 cm from the gripper, which closes
+/// on nothing.
 fn layout() -> Layout {
-    Layout {
-        table: (V3::new(1.3, 0.75, 0.2), V3::new(0.25, 0.35, 0.2)),
-        gripper: V3::new(1.341935, 0.749101, 0.534724),
-        block: V3::new(1.3, 0.6, TABLE_TOP + BLOCK_HALF),
-        hook: None,
-        bumps: Vec::new(),
-    }
+    Task::PickAndPlaceNoSlip.generate(0).layout()
 }
 
 /// Finger 0 after each of `steps` (the fourth action component), from a fresh scene after

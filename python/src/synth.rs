@@ -538,16 +538,11 @@ where
         };
         crate::watch(search, &cancel)
     });
+    let overrides = regusc::cli::Overrides { body, fuel: None };
     py.detach(|| {
-        regusc::cli::validate_companions::<D>(
-            &mut result,
-            info.name,
-            task,
-            regusc::cli::Overrides { body, fuel: None },
-            &cfg,
-        )
+        regusc::cli::validate_companions::<D>(&mut result, info.name, task, overrides, &cfg)
     });
-    let mut source = regusc::cli::program_text(
+    let source = regusc::cli::program_text(
         info.name,
         seed,
         D::task_name(task),
@@ -555,10 +550,7 @@ where
         cfg.params.maximize,
     );
     // As `regusc synth --body`: the header names the body the program was found for.
-    if let Some(b) = body {
-        let at = format!("--seed {seed}`.");
-        source = source.replacen(&at, &format!("--seed {seed} --body {b}`."), 1);
-    }
+    let source = regusc::cli::with_flags(source, seed, &overrides.flags());
     let out = SynthResult {
         env: info.name,
         task: D::task_name(task),

@@ -225,6 +225,18 @@ pub struct Overrides {
 }
 
 impl Overrides {
+    /// The flags that give these overrides (` --body B --fuel F`, empty for none).
+    pub fn flags(&self) -> String {
+        let mut s = String::new();
+        if let Some(b) = self.body {
+            s.push_str(&format!(" --body {b}"));
+        }
+        if let Some(f) = self.fuel {
+            s.push_str(&format!(" --fuel {f}"));
+        }
+        s
+    }
+
     pub(super) fn of<D: Env>(
         ctx: &Ctx,
         body: Option<&str>,

@@ -659,17 +659,8 @@ where
         cfg.params.maximize,
     );
     // `--body` and `--fuel` change what the program was found for: the header says so.
-    let mut extra = String::new();
-    if let Some(b) = body.body {
-        extra.push_str(&format!(" --body {b}"));
-    }
-    if let Some(f) = body.fuel {
-        extra.push_str(&format!(" --fuel {f}"));
-    }
-    if !extra.is_empty() {
-        let at = format!("--seed {}`.", a.seed);
-        text = text.replacen(&at, &format!("--seed {}{extra}`.", a.seed), 1);
-    }
+    let extra = body.flags();
+    text = with_flags(text, a.seed, &extra);
     let title = format!(
         "regusc synth --env {} --task {} --seed {}{extra}",
         info.name,
@@ -966,6 +957,16 @@ where
         task: D::task_name(task).to_string(),
         figures: synth::held_out(rewards, seeds, goal),
     }
+}
+
+/// `text` from [`program_text`] with `flags` ([`Overrides::flags`]) added to the command its header
+/// names.
+pub fn with_flags(text: String, seed: u64, flags: &str) -> String {
+    if flags.is_empty() {
+        return text;
+    }
+    let at = format!("--seed {seed}`.");
+    text.replacen(&at, &format!("--seed {seed}{flags}`."), 1)
 }
 
 /// The program with a header that says how it was found (`regusc synth --env ENV --task TASK

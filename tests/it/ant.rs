@@ -1,17 +1,7 @@
 //! The ant mazes through the binary: world files, pictures, diagnostics, `synth` from the
 //! artifact's sketch and the U → S curriculum of `programs/ant/curriculum.json`.
 
-use crate::support::{regusc, root, scratch, write};
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = regusc(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("json")
-}
+use crate::support::{regusc, regusc_json as json, root, scratch, write};
 
 /// The program text from its `import` on (without the header of figures and timings).
 fn body(text: &str) -> String {

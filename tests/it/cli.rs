@@ -1033,15 +1033,7 @@ fn highway_worlds_pictures_and_diagnostics_through_the_binary() {
     );
     let w = write(&dir, "s3.world", &text);
     let prog = "programs/highway/highway.artifact.regus";
-    let json = |args: &[&str]| -> serde_json::Value {
-        let out = regusc(args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice(&out.stdout).expect("json")
-    };
+    let json = crate::support::regusc_json;
     let by_seed = json(&[
         "run", prog, "--env", "highway", "--seed", "3", "--format", "json",
     ]);
@@ -1153,15 +1145,7 @@ fn fetch_worlds_pictures_and_diagnostics_through_the_binary() {
     );
     let w = write(&dir, "s7.world", &text);
     let prog = "programs/fetch/artifact/pickAndPlace.regus";
-    let json = |args: &[&str]| -> serde_json::Value {
-        let out = regusc(args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        serde_json::from_slice(&out.stdout).expect("json")
-    };
+    let json = crate::support::regusc_json;
     let by_seed = json(&[
         "run",
         prog,
@@ -1379,9 +1363,17 @@ fn eval_counts_the_episodes_that_violate_an_annotation() {
 /// as it does in MuJoCo (1 of 300, `bench/fetch.md`). An unknown body is a diagnostic.
 #[test]
 fn fetchs_mujoco_gripper_through_the_binary() {
-    use crate::support::regusc;
+    use crate::support::{regusc, regusc_json};
+    fn body_args<'a>(mut args: Vec<&'a str>, body: Option<&'a str>) -> Vec<&'a str> {
+        if let Some(b) = body {
+            args.extend(["--body", b]);
+        }
+        args
+    }
+    let artifact = "programs/fetch/artifact/pickAndPlace.regus";
+    let shipped = "programs/fetch/pickAndPlace.regus";
     let eval = |prog: &str, body: Option<&str>| -> f64 {
-        let mut args = vec![
+        let args = vec![
             "eval",
             prog,
             "--env",
@@ -1393,31 +1385,21 @@ fn fetchs_mujoco_gripper_through_the_binary() {
             "--format",
             "json",
         ];
-        if let Some(b) = body {
-            args.extend(["--body", b]);
-        }
-        let out = regusc(&args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
-        v["success_rate"].as_f64().expect("success_rate")
+        regusc_json(&body_args(args, body))["success_rate"]
+            .as_f64()
+            .expect("success_rate")
     };
-    let artifact = "programs/fetch/artifact/pickAndPlace.regus";
-    let shipped = "programs/fetch/pickAndPlace.regus";
     assert!(eval(artifact, Some("mujoco")) >= 0.75);
     assert!(eval(shipped, None) >= 0.75);
     assert_eq!(eval(shipped, Some("rapier")), eval(shipped, None));
     assert_eq!(eval(shipped, Some("mujoco")), 0.0);
     let out = regusc(&["eval", artifact, "--env", "fetch", "--body", "mujo"]);
     assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = stderr(&out);
     assert!(err.contains("mujoco") && err.contains("rapier"), "{err}");
 
     // A world file's `body` line picks the gripper too, and `--body` overrides it.
-    let dir = crate::support::scratch("cli", "fetch-body");
+    let dir = scratch("fetch-body");
     let world = regusc(&[
         "world",
         "--env",
@@ -1430,35 +1412,25 @@ fn fetchs_mujoco_gripper_through_the_binary() {
     assert!(world.status.success());
     let text = String::from_utf8(world.stdout).expect("utf-8");
     assert!(!text.contains("body"), "{text}");
-    let plain = crate::support::write(&dir, "plain.world", &text);
-    let legged = crate::support::write(&dir, "mujoco.world", &format!("{text}body mujoco\n"));
+    let plain = write(&dir, "plain.world", &text);
+    let mujoco = write(&dir, "mujoco.world", &format!("{text}body mujoco\n"));
     let end = |world: &str, body: Option<&str>| -> String {
-        let mut args = vec![
+        let args = vec![
             "run", shipped, "--env", "fetch", "--world", world, "--format", "json",
         ];
-        if let Some(b) = body {
-            args.extend(["--body", b]);
-        }
-        let out = regusc(&args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
-        v["terminated_by"]
+        regusc_json(&body_args(args, body))["terminated_by"]
             .as_str()
             .expect("terminated_by")
             .to_string()
     };
     assert_eq!(end(&plain, None), "goal");
-    assert_eq!(end(&legged, None), "fuel");
-    assert_eq!(end(&legged, Some("rapier")), "goal");
+    assert_eq!(end(&mujoco, None), "fuel");
+    assert_eq!(end(&mujoco, Some("rapier")), "goal");
     assert_eq!(end(&plain, Some("mujoco")), "fuel");
-    let bad = crate::support::write(&dir, "bad.world", &format!("{text}body gripper\n"));
+    let bad = write(&dir, "bad.world", &format!("{text}body gripper\n"));
     let out = regusc(&["run", shipped, "--env", "fetch", "--world", &bad]);
     assert_eq!(out.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&out.stderr);
+    let err = stderr(&out);
     assert!(
         err.contains("error[E0420]") && err.contains("mujoco"),
         "{err}"

@@ -14,6 +14,17 @@ pub fn regusc(args: &[&str]) -> Output {
         .expect("binary runs")
 }
 
+/// Run the built binary with `args`, which must succeed, and read its standard output as JSON.
+pub fn regusc_json(args: &[&str]) -> serde_json::Value {
+    let out = regusc(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("json")
+}
+
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }

@@ -466,55 +466,34 @@ impl Scene {
 
     /// One env step with `action` (clipped to [−1, 1]): 20 substeps of 2 ms.
     pub fn step(&mut self, action: [f64; 4]) {
-        if self.gripper == Gripper::Mujoco {
-            self.step_mujoco(action);
-            return;
-        }
-        let a = action.map(|x| x.clamp(-1.0, 1.0));
-        let target = clamp_reach(self.grip() + V3::new(a[0], a[1], a[2]) * MAX_MOVE);
-        let mass = PALM_MASS + 2.0 * FINGER_MASS;
-        for k in 0..2 {
-            let q = self.finger(k);
-            let ctrl = (q + a[3]).clamp(0.0, CTRL_MAX);
-            // Opening, the gains are scaled to the pad's mass over MuJoCo's finger inertia (the
-            // link and its armature), so the pad moves as MuJoCo's finger does; closing and
-            // holding they are MuJoCo's, so the squeeze is MuJoCo's.
-            let scale = if ctrl > q {
-                FINGER_MASS / FINGER_INERTIA
-            } else {
-                1.0
-            };
-            if let Some(j) = self.phys.joints.get_mut(self.fingers[k], true) {
-                j.data.set_motor_position(
-                    JointAxis::LinX,
-                    ctrl as f32,
-                    (FINGER_KP * scale) as f32,
-                    (FINGER_KD * scale) as f32,
-                );
-            }
-        }
-        for _ in 0..SUBSTEPS {
-            if let Some(b) = self.phys.bodies.get_mut(self.palm) {
-                let x = from(b.translation());
-                let vel = from(b.linvel());
-                let force = ((target - x) * WELD_K - vel * WELD_C) * mass;
-                b.reset_forces(false);
-                b.add_force(v(force), true);
-            }
-            self.phys.step();
-        }
-        self.steps += 1;
-    }
-
-    /// [`Scene::step`] with the `mujoco` gripper.
-    fn step_mujoco(&mut self, action: [f64; 4]) {
         let a = action.map(|x| x.clamp(-1.0, 1.0));
         let target = clamp_reach(self.grip() + V3::new(a[0], a[1], a[2]) * MAX_MOVE);
         let mass = PALM_MASS + 2.0 * FINGER_MASS;
         let ctrl = [0, 1].map(|k| (self.finger(k) + a[3]).clamp(0.0, CTRL_MAX));
         for (k, &c) in ctrl.iter().enumerate() {
-            if c > self.finger(k) {
-                self.finger_blocked[k] = false;
+            let q = self.finger(k);
+            match self.gripper {
+                // An opening command frees a pad the block had stopped.
+                Gripper::Mujoco if c > q => self.finger_blocked[k] = false,
+                Gripper::Mujoco => {}
+                Gripper::Rapier => {
+                    // Opening, the gains are scaled to the pad's mass over MuJoCo's finger
+                    // inertia (the link and its armature), so the pad moves as MuJoCo's finger
+                    // does; closing and holding they are MuJoCo's, so the squeeze is MuJoCo's.
+                    let scale = if c > q {
+                        FINGER_MASS / FINGER_INERTIA
+                    } else {
+                        1.0
+                    };
+                    if let Some(j) = self.phys.joints.get_mut(self.fingers[k], true) {
+                        j.data.set_motor_position(
+                            JointAxis::LinX,
+                            c as f32,
+                            (FINGER_KP * scale) as f32,
+                            (FINGER_KD * scale) as f32,
+                        );
+                    }
+                }
             }
         }
         for _ in 0..SUBSTEPS {
@@ -526,8 +505,13 @@ impl Scene {
                 b.reset_forces(false);
                 b.add_force(v(palm_acc * mass), true);
             }
-            self.drive_fingers(ctrl, palm_acc);
-            self.phys.step_with(&self.soft);
+            match self.gripper {
+                Gripper::Rapier => self.phys.step(),
+                Gripper::Mujoco => {
+                    self.drive_fingers(ctrl, palm_acc);
+                    self.phys.step_with(&self.soft);
+                }
+            }
         }
         self.steps += 1;
     }
