@@ -309,6 +309,35 @@ fn strategy(name: &str) -> PyResult<Strategy> {
     })
 }
 
+/// The search settings given as keyword options, as `regusc synth`'s header names them
+/// (`SynthArgs::search_flags`): the seeds, the pops, λ and a refused start sketch.
+fn search_flags(options: Option<&Bound<'_, PyDict>>) -> PyResult<String> {
+    let mut s = String::new();
+    let Some(options) = options else {
+        return Ok(s);
+    };
+    for (key, flag) in [
+        ("seeds", "--seeds"),
+        ("pops", "--pops"),
+        ("multi_loop_pops", "--multi-loop-pops"),
+    ] {
+        if let Some(v) = options.get_item(key)? {
+            let n: usize = v.extract()?;
+            s.push_str(&format!(" {flag} {n}"));
+        }
+    }
+    if let Some(v) = options.get_item("lambda_")? {
+        let l: f64 = v.extract()?;
+        s.push_str(&format!(" --lambda {l}"));
+    }
+    if let Some(v) = options.get_item("start_sketch")? {
+        if !v.extract::<bool>()? {
+            s.push_str(" --start-sketch false");
+        }
+    }
+    Ok(s)
+}
+
 /// Apply the keyword options to the domain's defaults. Returns the sketch's source and the
 /// thread count, which need the vocabulary and the pool.
 fn apply(
@@ -550,7 +579,11 @@ where
         cfg.params.maximize,
     );
     // As `regusc synth --body`: the header names the body the program was found for.
-    let source = regusc::cli::with_flags(source, seed, &overrides.flags());
+    let source = regusc::cli::with_flags(
+        source,
+        seed,
+        &format!("{}{}", overrides.flags(), search_flags(options)?),
+    );
     let out = SynthResult {
         env: info.name,
         task: D::task_name(task),

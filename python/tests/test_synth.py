@@ -135,7 +135,7 @@ def test_body_is_the_robot_the_search_and_the_validation_run_with(programs):
     assert regusc.synth(env="fetch", task="pickAndPlaceNoSlip", **small).found
     mujoco = regusc.synth(env="fetch", task="pickAndPlaceNoSlip", body="mujoco", **small)
     assert not mujoco.found
-    assert "--seed 0 --body mujoco`." in mujoco.source.splitlines()[0]
+    assert "--seed 0 --body mujoco --pops 5`." in mujoco.source.splitlines()[0]
     with pytest.raises(ValueError, match="rapier, mujoco"):
         regusc.synth(env="fetch", task="pickAndPlaceNoSlip", body="nope", **small)
     with pytest.raises(ValueError, match="one body"):
@@ -193,3 +193,16 @@ def test_selection_and_horizon_options():
     assert staged.programs_evaluated > 0
     with pytest.raises(ValueError):
         regusc.synth(**base, horizons=[0])
+
+
+def test_the_header_names_the_search_settings_given():
+    # As `regusc synth`'s header: the command it names finds the program again.
+    r = regusc.synth(env="karel", task="stairClimber", seed=3, pops=400, lambda_=0.5)
+    assert r.source.startswith(
+        "// Synthesized by `regusc synth --env karel --task stairClimber --seed 3"
+        " --pops 400 --lambda 0.5`."
+    ), r.source.splitlines()[0]
+    cli = regusc.synth(env="karel", task="stairClimber", seed=3)
+    assert cli.source.startswith(
+        "// Synthesized by `regusc synth --env karel --task stairClimber --seed 3`."
+    )

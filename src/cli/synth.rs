@@ -258,6 +258,34 @@ pub struct SynthArgs {
     pub resume: Option<PathBuf>,
 }
 
+impl SynthArgs {
+    /// The settings of the artifact's kinds given on the command line (the pops, λ, the
+    /// number of search seeds) and a sketch given or refused, as flags: what a header must
+    /// name for its command to find the program again.
+    pub fn search_flags(&self) -> String {
+        let mut s = String::new();
+        if let Some(n) = self.seeds {
+            s.push_str(&format!(" --seeds {n}"));
+        }
+        if let Some(n) = self.pops {
+            s.push_str(&format!(" --pops {n}"));
+        }
+        if let Some(n) = self.multi_loop_pops {
+            s.push_str(&format!(" --multi-loop-pops {n}"));
+        }
+        if let Some(l) = self.lambda {
+            s.push_str(&format!(" --lambda {l}"));
+        }
+        if let Some(p) = &self.sketch {
+            s.push_str(&format!(" --sketch {}", p.display()));
+        }
+        if self.start_sketch == Some(false) {
+            s.push_str(" --start-sketch false");
+        }
+        s
+    }
+}
+
 /// `regusc synth --resume FILE` as clap reads it, to tell whether anything else was given.
 #[derive(clap::Parser)]
 struct Bare {
@@ -658,8 +686,9 @@ where
         &result,
         cfg.params.maximize,
     );
-    // `--body` and `--fuel` change what the program was found for: the header says so.
-    let extra = body.flags();
+    // `--body` and `--fuel` change what the program was found for, and so do the search's
+    // settings given: the header says so.
+    let extra = format!("{}{}", body.flags(), a.search_flags());
     text = with_flags(text, a.seed, &extra);
     let title = format!(
         "regusc synth --env {} --task {} --seed {}{extra}",

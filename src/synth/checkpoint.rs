@@ -153,6 +153,39 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
+/// Remove the temporary files of [`write_atomically`] beside `path` whose writer is gone: a
+/// search killed (SIGKILL) between creating one and renaming it over `path` leaves it behind.
+/// Where the process table cannot be read (no `/proc`), nothing is removed.
+pub fn remove_stale_temporaries(path: &Path) {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return;
+    }
+    let Some(name) = path.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        return;
+    };
+    let prefix = format!(".{name}.tmp");
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = file
+            .strip_prefix(&prefix)
+            .and_then(|p| p.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if pid != std::process::id() && !proc.join(pid.to_string()).exists() {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
 /// Read a checkpoint written by [`save`].
 pub fn load(path: &Path) -> Result<Checkpoint, Error> {
     let shown = path.display().to_string();
@@ -219,9 +252,13 @@ impl Writer {
         }
     }
 
-    /// Write the newest state not written yet.
+    /// Write the newest state not written yet. The first write also removes what a search
+    /// killed while writing this checkpoint left beside it ([`remove_stale_temporaries`]).
     pub fn flush(&mut self) {
         if let Some(cp) = self.pending.take() {
+            if self.last.is_none() {
+                remove_stale_temporaries(&self.cfg.path);
+            }
             self.last = Some(std::time::Instant::now());
             if let Err(e) = save(&self.cfg.path, &cp) {
                 self.error
@@ -234,5 +271,35 @@ impl Writer {
     pub fn finish(mut self) -> Option<String> {
         self.flush();
         self.error
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A temporary file of a writer that is gone is removed; this process's own, another
+    /// checkpoint's and the checkpoint itself stay.
+    #[test]
+    fn a_killed_writers_temporary_file_is_removed_and_nothing_else() {
+        if !Path::new("/proc/self").exists() {
+            return;
+        }
+        let dir = std::env::temp_dir().join(format!("regusc-stale-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("scratch dir");
+        let path = dir.join("cp.json");
+        // No process has this id: it is above Linux's largest pid.
+        let gone = dir.join(".cp.json.tmp4000000000");
+        let own = dir.join(format!(".cp.json.tmp{}", std::process::id()));
+        let other = dir.join(".other.json.tmp4000000000");
+        for f in [&path, &gone, &own, &other] {
+            std::fs::write(f, b"{}").expect("write");
+        }
+        remove_stale_temporaries(&path);
+        let left = |f: &Path| f.exists();
+        assert!(!left(&gone));
+        assert!(left(&own) && left(&other) && left(&path));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

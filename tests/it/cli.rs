@@ -998,6 +998,8 @@ fn minigrid_synth_runs() {
         "1",
         "--pops",
         "20",
+        "--lambda",
+        "0.5",
         "--rounds",
         "1",
         "--format",
@@ -1008,8 +1010,9 @@ fn minigrid_synth_runs() {
     assert_eq!(v["task"], "randomCrossing");
     assert_eq!(v["found"], false);
     let program = v["program"].as_str().expect("program text");
+    // The header's command names the search settings given, so that it finds the program again.
     assert!(
-        program.starts_with("// Synthesized by `regusc synth --env minigrid --task randomCrossing --seed 0`.\n// PARTIAL"),
+        program.starts_with("// Synthesized by `regusc synth --env minigrid --task randomCrossing --seed 0 --pops 20 --lambda 0.5`.\n// PARTIAL"),
         "{program}"
     );
     assert!(program.contains("import minigrid;"), "{program}");
