@@ -310,32 +310,29 @@ fn strategy(name: &str) -> PyResult<Strategy> {
 }
 
 /// The search settings given as keyword options, as `regusc synth`'s header names them
-/// (`SynthArgs::search_flags`): the seeds, the pops, λ and a refused start sketch.
+/// ([`regusc::cli::SearchFlags`]); a sketch given as text has no path to name.
 fn search_flags(options: Option<&Bound<'_, PyDict>>) -> PyResult<String> {
-    let mut s = String::new();
     let Some(options) = options else {
-        return Ok(s);
+        return Ok(String::new());
     };
-    for (key, flag) in [
-        ("seeds", "--seeds"),
-        ("pops", "--pops"),
-        ("multi_loop_pops", "--multi-loop-pops"),
-    ] {
-        if let Some(v) = options.get_item(key)? {
-            let n: usize = v.extract()?;
-            s.push_str(&format!(" {flag} {n}"));
-        }
+    let int = |key: &str| -> PyResult<Option<usize>> {
+        options.get_item(key)?.map(|v| v.extract()).transpose()
+    };
+    Ok(regusc::cli::SearchFlags {
+        seeds: int("seeds")?,
+        pops: int("pops")?,
+        multi_loop_pops: int("multi_loop_pops")?,
+        lambda: options
+            .get_item("lambda_")?
+            .map(|v| v.extract())
+            .transpose()?,
+        sketch: None,
+        start_sketch: options
+            .get_item("start_sketch")?
+            .map(|v| v.extract())
+            .transpose()?,
     }
-    if let Some(v) = options.get_item("lambda_")? {
-        let l: f64 = v.extract()?;
-        s.push_str(&format!(" --lambda {l}"));
-    }
-    if let Some(v) = options.get_item("start_sketch")? {
-        if !v.extract::<bool>()? {
-            s.push_str(" --start-sketch false");
-        }
-    }
-    Ok(s)
+    .flags())
 }
 
 /// Apply the keyword options to the domain's defaults. Returns the sketch's source and the

@@ -43,7 +43,7 @@ mod world;
 
 /// The header `regusc synth` writes above a synthesized program (for the Python bindings too).
 pub use run::Overrides;
-pub use synth::{program_text, validate_companions, with_flags};
+pub use synth::{program_text, validate_companions, with_flags, SearchFlags};
 
 use crate::diag::{ColorChoice, Diagnostic};
 use clap::{Parser, Subcommand, ValueEnum};

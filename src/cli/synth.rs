@@ -259,25 +259,53 @@ pub struct SynthArgs {
 }
 
 impl SynthArgs {
-    /// The settings of the artifact's kinds given on the command line (the pops, λ, the
-    /// number of search seeds) and a sketch given or refused, as flags: what a header must
-    /// name for its command to find the program again.
+    /// The settings of the artifact's kinds given on the command line and a sketch given or
+    /// refused ([`SearchFlags`]).
     pub fn search_flags(&self) -> String {
+        SearchFlags {
+            seeds: self.seeds,
+            pops: self.pops,
+            multi_loop_pops: self.multi_loop_pops,
+            lambda: self.lambda,
+            sketch: self.sketch.as_ref().map(|p| p.display().to_string()),
+            start_sketch: self.start_sketch,
+        }
+        .flags()
+    }
+}
+
+/// The search settings of the artifact's kinds (the number of search seeds, the pops, λ) and a
+/// sketch given or refused, as given to `regusc synth` or to Python's `regusc.synth`: what a
+/// header must name for its command to find the program again.
+#[derive(Clone, Debug, Default)]
+pub struct SearchFlags {
+    pub seeds: Option<usize>,
+    pub pops: Option<usize>,
+    pub multi_loop_pops: Option<usize>,
+    pub lambda: Option<f64>,
+    /// A sketch file's path.
+    pub sketch: Option<String>,
+    pub start_sketch: Option<bool>,
+}
+
+impl SearchFlags {
+    /// The flags (` --pops 10000 --lambda 0.5`, empty for none), in `regusc synth`'s order.
+    pub fn flags(&self) -> String {
         let mut s = String::new();
-        if let Some(n) = self.seeds {
-            s.push_str(&format!(" --seeds {n}"));
-        }
-        if let Some(n) = self.pops {
-            s.push_str(&format!(" --pops {n}"));
-        }
-        if let Some(n) = self.multi_loop_pops {
-            s.push_str(&format!(" --multi-loop-pops {n}"));
+        for (flag, n) in [
+            ("--seeds", self.seeds),
+            ("--pops", self.pops),
+            ("--multi-loop-pops", self.multi_loop_pops),
+        ] {
+            if let Some(n) = n {
+                s.push_str(&format!(" {flag} {n}"));
+            }
         }
         if let Some(l) = self.lambda {
             s.push_str(&format!(" --lambda {l}"));
         }
         if let Some(p) = &self.sketch {
-            s.push_str(&format!(" --sketch {}", p.display()));
+            s.push_str(&format!(" --sketch {p}"));
         }
         if self.start_sketch == Some(false) {
             s.push_str(" --start-sketch false");
