@@ -13,7 +13,7 @@
 
 use rayon::prelude::*;
 use regusc::domain::{Domain, Termination};
-use regusc::domains::ant::{sim, Ant, BodyKind, Heading, Task};
+use regusc::domains::ant::{quadruped, sim, Ant, BodyKind, Heading, Task};
 use regusc::eval::{self, Limits};
 use regusc::session::Session;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -139,10 +139,9 @@ fn body_figures(p: &regusc::ir::Program, task: Task, body: BodyKind) -> (f64, f6
             episodes += 1;
             seed += 1;
         }
-        let per_move = secs / moves as f64;
-        best_steps = best_steps
-            .max((moves * regusc::domains::ant::quadruped::FRAME_SKIP as u64) as f64 / secs);
-        best_episode = best_episode.min(per_move * 800.0);
+        let steps = quadruped::FRAME_SKIP * quadruped::Gait::DEFAULT.substeps;
+        best_steps = best_steps.max((moves * steps as u64) as f64 / secs);
+        best_episode = best_episode.min(secs / moves as f64 * 800.0);
         let _ = episodes;
     }
     (best_steps, best_episode, allocs)
@@ -150,8 +149,8 @@ fn body_figures(p: &regusc::ir::Program, task: Task, body: BodyKind) -> (f64, f6
 
 fn quadruped_section() {
     println!("## The quadruped (release, one thread)\n");
-    println!("Episodes of `antS.regus` (fuel 800; the quadruped spends it in full): the wall time per 800 moves (the interpreter and the predicates included, resets not), and the planar robot's in the same run.\n");
-    println!("| maze | quadruped physics steps/s | quadruped s per 800-move episode | planar s per 800 moves | ratio | allocations per move (quadruped, resets excluded) |");
+    println!("Episodes of `antS.regus` (fuel 800; both bodies' episodes end at the goal): the wall time per move times 800 (the interpreter and the predicates included, resets not), and the planar robot's in the same run. A quadruped move is 5 physics steps of 0.03 s, each 3 rapier steps of 0.01 s.\n");
+    println!("| maze | quadruped rapier steps/s | quadruped s per 800-move episode | planar s per 800 moves | ratio | allocations per move (quadruped, resets excluded) |");
     println!("|---|---:|---:|---:|---:|---:|");
     let p = compile("programs/ant/antS.regus");
     for task in Task::ALL {

@@ -9,10 +9,11 @@
 //!   learned direction primitives (whose weights the artifact does not ship).
 //! - [`quadruped`] is the other body (`--body quadruped`, a world's `body quadruped`): MuJoCo's
 //!   Ant on rapier3d walking on four gait controllers, one per world direction; `move()` is five
-//!   physics steps of its gait. The predicates read the same map at the torso's position; a robot
-//!   that falls over ends its run as a failure. It walks about a quarter as fast as the planar
-//!   robot (`bench/ant.md`), so `--fuel` may raise the 800 moves, a named deviation.
-//! - `move()` is one control step (0.05 s, 0.1 m at nominal speed; the calibration is in [`sim`]
+//!   physics steps of 0.03 s of its gait (the artifact's frame skip and timestep: 0.15 s, 0.11 to
+//!   0.19 m). The predicates read the same map at the torso's position; a robot that falls over
+//!   ends its run as a failure (`bench/ant.md`). `--fuel` may change the 800 moves, a named
+//!   deviation.
+//! - `move()` is one control step (planar: 0.05 s, 0.1 m at nominal speed; the calibration is in [`sim`]
 //!   and `bench/ant.md`) and costs one unit of fuel; the fuel is 800 moves. `turnLeft()` and
 //!   `turnRight()` only change the abstract heading (`+x → +y → -x → -y`), cost nothing and do not
 //!   step the simulation, as in the artifact. Since only a move changes where the robot is, a run

@@ -11,14 +11,18 @@
 //!   joints are rapier impulse joints (`rapier.md` §4: as stable as multibody joints for this
 //!   robot and 3.6× cheaper) with `ForceBased` position motors, torque bounded by MuJoCo's gear
 //!   (150 N·m at `ctrl = ±1`).
-//! - **The world** is a floor and the maze's walls as fixed boxes 1 m tall. The robot's colliders
-//!   are in a group that meets only the floor and the walls (not each other, as MuJoCo's
-//!   `conaffinity 0`).
-//! - **The timestep** is MuJoCo's 0.01 s; one `move()` is `FRAME_SKIP` = 5 physics steps (0.05 s,
-//!   the artifact's frame skip), so a control step lasts as long as the planar robot's.
+//! - **The world** is a floor (a half-space: no edge to walk off) and the maze's walls as fixed
+//!   boxes 1 m tall. The robot's colliders are in a group that meets only the floor and the walls
+//!   (not each other, as MuJoCo's `conaffinity 0`).
+//! - **The timestep** is the artifact's: its ant models (`ant_gear10_dt3_*.xml`) include
+//!   multiworld's `config_dt3.xml`, whose `timestep` is 0.03 s, so one `move()` of `FRAME_SKIP` = 5
+//!   physics steps (the artifact's frame skip) lasts 0.15 s, three times the planar robot's
+//!   control step. Rapier integrates each physics step in `Gait::substeps` = 3 steps of 0.01 s,
+//!   the timestep at which this robot's contact and motors were measured stable (Gymnasium's
+//!   `ant.xml`). Before 2026-12-25 a physics step was 0.01 s and a move 0.05 s (`bench/ant.md`).
 //! - **The gaits** replace the artifact's four learned direction primitives (whose weights it does
 //!   not ship): a trot from a central pattern generator, diagonal legs in phase, the two pairs in
-//!   anti-phase, at 5.5 Hz. A leg's hip's target swings by `hip_amp · c_i · cos ψ` and its
+//!   anti-phase, at 5.5 Hz, the hip swinging ±20°. A leg's hip's target swings by `hip_amp · c_i · cos ψ` and its
 //!   ankle's by `ankle_mid + ankle_amp · sin(ψ + ankle_lead)`; with the lead of −90° the ankle's
 //!   target is a quarter cycle behind the 1.75 Hz trot's (whose foot was down while `sin ψ > 0`,
 //!   when the hip sweeps the foot backwards), which presumably makes up for the motors' lag at
@@ -28,15 +32,14 @@
 //!   yaw, plus a common term that turns the torso back to yaw 0. The walking direction itself is the
 //!   heading's world unit vector bent back towards the line of travel (the torso's lateral
 //!   coordinate when the heading was last changed) by `LATERAL_GAIN` per metre of offset, so the
-//!   drift stays bounded; for the first `line_settle` moves after a turn the line follows the
-//!   torso, so the old heading's momentum is not walked back; instead the direction is bent
-//!   against the torso's velocity across the new heading (`turn_vel_gain` per m/s, at most
-//!   `vel_max`; `vel_gain` outside those moves, 0 by default), so the trot brakes the old
-//!   heading's momentum. For the first `turn_kd_moves` moves after a turn (the first move
-//!   counts as one) the motors' damping is `turn_kd` instead of `kd`: measured on the flat
-//!   floor, a softer kd flips a fast trot mostly in turns. Both are off in `Gait::DEFAULT` and on
-//!   in `Gait::BRAKING`. The gait's phase runs on between moves; a turn only changes the
-//!   direction.
+//!   drift stays bounded; for the first `line_settle` moves after a turn (3, 0.45 s) the line
+//!   follows the torso, so the old heading's momentum is not walked back. The steering is taken
+//!   anew at every physics step (0.03 s). Options off in `Gait::DEFAULT` (examples and
+//!   measurements set them): the direction bent against the torso's velocity across the new
+//!   heading (`turn_vel_gain` per m/s, at most `vel_max`; `vel_gain` outside those moves), which
+//!   brakes the old heading's momentum, and for the first `turn_kd_moves` moves after a turn
+//!   the motors' damping `turn_kd` instead of `kd`. The gait's phase runs on between moves; a
+//!   turn only changes the direction.
 //! - **A flip** (the torso's up axis has z below [`FLIP_UP_Z`], or the state is not finite) ends
 //!   the run as a failure.
 //!
@@ -51,8 +54,9 @@ use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::*;
 use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
 
-/// MuJoCo's timestep in `ant.xml`.
-pub const DT: f64 = 0.01;
+/// The artifact's physics timestep: its ant models (`ant_gear10_dt3_*.xml`) include multiworld's
+/// `config_dt3.xml`, `timestep="0.03"` (RK4), so one `move()` of `FRAME_SKIP` steps lasts 0.15 s.
+pub const DT: f64 = 0.03;
 /// Physics steps per control step (the artifact's `frame_skip`).
 pub const FRAME_SKIP: usize = 5;
 /// A flipped robot: the torso's up axis' z below this (about 72° of tilt).
@@ -102,7 +106,9 @@ pub struct Gait {
     pub yaw_gain: f64,
     /// The torso's yaw the correction holds [rad].
     pub yaw_target: f64,
-    /// Solver iterations per physics step.
+    /// Rapier steps per physics step of `DT` (each integrates `DT / substeps`).
+    pub substeps: usize,
+    /// Solver iterations per rapier step.
     pub iterations: usize,
     /// The most a motor applies [N·m] (MuJoCo's gear is 150).
     pub max_torque: f64,
@@ -132,7 +138,7 @@ pub struct Gait {
 impl Gait {
     pub const DEFAULT: Gait = Gait {
         freq: 5.5,
-        hip_amp: 30.0 * PI / 180.0,
+        hip_amp: 20.0 * PI / 180.0,
         ankle_mid: 55.0 * PI / 180.0,
         ankle_amp: 15.0 * PI / 180.0,
         kp: 300.0,
@@ -141,36 +147,19 @@ impl Gait {
         lateral_max: 0.7,
         yaw_gain: 3.0,
         yaw_target: 0.0,
+        substeps: 3,
         iterations: 4,
         max_torque: GEAR as f64,
         multibody: false,
         ankle_lead: -90.0 * PI / 180.0,
         pair_offset: PI,
         turn_blend: 0,
-        line_settle: 10,
+        line_settle: 3,
         vel_gain: 0.0,
         turn_vel_gain: 0.0,
         vel_max: 0.0,
         turn_kd: 10.0,
         turn_kd_moves: 0,
-    };
-
-    /// A faster trot that brakes at turns (`bench/ant.md`, "The braking trot"): stiffer motors
-    /// (kp 350, kd 11) and the ankle's whole range (50° ± 20°), 0.5 of a direction bend per m/s
-    /// against the old heading's momentum for the 3 moves after a turn, and kd 12 for the 10
-    /// moves after it. π at 800 moves: 40% of 1000 seeds against the default's 0, but it flips
-    /// (8 of those 1000 seeds, 2 of W's), so it is not the default.
-    pub const BRAKING: Gait = Gait {
-        ankle_mid: 50.0 * PI / 180.0,
-        ankle_amp: 20.0 * PI / 180.0,
-        kp: 350.0,
-        kd: 11.0,
-        line_settle: 3,
-        turn_vel_gain: 0.5,
-        vel_max: 1.0,
-        turn_kd: 12.0,
-        turn_kd_moves: 10,
-        ..Gait::DEFAULT
     };
 
     /// Sets the field named `key` (as `examples/ant_gait.rs` names them; angles in degrees) to
@@ -188,6 +177,7 @@ impl Gait {
             "latmax" => self.lateral_max = v,
             "yaw" => self.yaw_gain = v,
             "yawto" => self.yaw_target = deg,
+            "sub" => self.substeps = (v as usize).max(1),
             "iter" => self.iterations = v as usize,
             "max" => self.max_torque = v,
             "mb" => self.multibody = v != 0.0,
@@ -267,7 +257,7 @@ impl Quadruped {
         let yaw = noise * 0.1 * (2.0 * rng.random::<f64>() - 1.0);
 
         let params = IntegrationParameters {
-            dt: DT as f32,
+            dt: (DT / gait.substeps as f64) as f32,
             num_solver_iterations: gait.iterations,
             ..IntegrationParameters::default()
         };
@@ -287,29 +277,12 @@ impl Quadruped {
         let world_groups = InteractionGroups::new(WORLD, ROBOT, InteractionTestMode::And);
         let robot_groups = InteractionGroups::new(ROBOT, WORLD, InteractionTestMode::And);
 
-        // The floor under the maze (and well beyond it).
-        let (mut x0, mut y0, mut x1, mut y1) = (x - 5.0, y - 5.0, x + 5.0, y + 5.0);
-        for w in walls {
-            x0 = x0.min(w.x0);
-            y0 = y0.min(w.y0);
-            x1 = x1.max(w.x1);
-            y1 = y1.max(w.y1);
-        }
-        let floor = phys
-            .bodies
-            .insert(RigidBodyBuilder::fixed().translation(vec(
-                (x0 + x1) / 2.0,
-                (y0 + y1) / 2.0,
-                -0.5,
-            )));
+        // The floor: the plane z = 0, without an edge to walk off.
+        let floor = phys.bodies.insert(RigidBodyBuilder::fixed());
         phys.colliders.insert_with_parent(
-            ColliderBuilder::cuboid(
-                ((x1 - x0) / 2.0 + 100.0) as f32,
-                ((y1 - y0) / 2.0 + 100.0) as f32,
-                0.5,
-            )
-            .friction(FRICTION)
-            .collision_groups(world_groups),
+            ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(Vector::Z))
+                .friction(FRICTION)
+                .collision_groups(world_groups),
             floor,
             &mut phys.bodies,
         );
@@ -451,7 +424,8 @@ impl Quadruped {
             flipped: false,
         };
         // Let it stand: half a second holding the mid pose.
-        for _ in 0..50 {
+        let stand = (0.5 * q.gait.substeps as f64 / DT).round() as usize;
+        for _ in 0..stand {
             q.phys.step();
         }
         q
@@ -533,6 +507,34 @@ impl Quadruped {
         }
     }
 
+    /// One rapier step of `DT / SUBSTEPS` seconds: the gait's joint targets at its phase, with
+    /// each leg's swing share `share` and the motors' damping `kd`.
+    fn substep(&mut self, share: &[f64; 4], kd: f64) {
+        let g = self.gait;
+        for (k, sh) in share.iter().enumerate() {
+            let psi = self.phase + if k % 2 == 0 { 0.0 } else { g.pair_offset };
+            let hip = g.hip_amp * sh * psi.cos();
+            let ankle = g.ankle_mid + g.ankle_amp * (psi + g.ankle_lead).sin();
+            for (j, t) in [hip, ankle].into_iter().enumerate() {
+                let data = match self.joints[k][j] {
+                    Joint::Impulse(h) => self.phys.joints.get_mut(h, false).map(|j| &mut j.data),
+                    Joint::Multibody(h) => self
+                        .phys
+                        .multibody
+                        .get_mut(h)
+                        .and_then(|(mb, link)| mb.link_mut(link))
+                        .map(|l| &mut l.joint.data),
+                };
+                if let Some(data) = data {
+                    data.set_motor_position(JointAxis::AngX, t as f32, g.kp as f32, kd as f32);
+                }
+            }
+        }
+        self.phys.step();
+        self.steps += 1;
+        self.phase = (self.phase + TAU * g.freq * DT / g.substeps as f64) % TAU;
+    }
+
     /// One control step walking towards `h`: `FRAME_SKIP` physics steps of the gait.
     pub fn step(&mut self, h: Heading) {
         if self.flipped {
@@ -550,73 +552,62 @@ impl Quadruped {
         }
         let g = self.gait;
         let settling = self.since_turn < g.line_settle;
-        if settling {
-            self.line = lateral;
-        }
-        let v = self.phys.bodies[self.torso].linvel();
-        let v_lat = -hy * f64::from(v.x) + hx * f64::from(v.y);
         let kv = if settling {
             g.turn_vel_gain
         } else {
             g.vel_gain
         };
-        let bend = (-(lateral - self.line) * g.lateral_gain).clamp(-g.lateral_max, g.lateral_max)
-            + (-kv * v_lat).clamp(-g.vel_max, g.vel_max);
-        // The walking direction in the world, then in the torso's frame.
-        let (mut ux, mut uy) = (hx - hy * bend, hy + hx * bend);
-        if let Some(p) = self.previous.filter(|_| self.since_turn < g.turn_blend) {
-            // The old heading's share falls linearly over the blend.
-            let w = 1.0 - f64::from(self.since_turn + 1) / f64::from(g.turn_blend + 1);
-            let (px, py) = p.unit();
-            ux += w * px;
-            uy += w * py;
-        }
+        let blend = self
+            .previous
+            .filter(|_| self.since_turn < g.turn_blend)
+            .map(|p| {
+                // The old heading's share falls linearly over the blend.
+                let w = 1.0 - f64::from(self.since_turn + 1) / f64::from(g.turn_blend + 1);
+                let (px, py) = p.unit();
+                (w * px, w * py)
+            });
         let kd = if self.since_turn < g.turn_kd_moves {
             g.turn_kd
         } else {
             g.kd
         };
         self.since_turn = self.since_turn.saturating_add(1);
-        let n = (ux * ux + uy * uy).sqrt();
-        let yaw = self.yaw();
-        let (c, s) = (yaw.cos(), yaw.sin());
-        let (bx, by) = ((c * ux + s * uy) / n, (-s * ux + c * uy) / n);
-        // A positive common swing share turns the torso counter-clockwise.
-        let err = (yaw - g.yaw_target + PI).rem_euclid(TAU) - PI;
-        let turn = (-g.yaw_gain * err).clamp(-0.5, 0.5);
-        let mut share = [0.0; 4];
-        for (k, &(lx, ly)) in LEGS.iter().enumerate() {
-            // The leg's swing tangent z × leg (unit) projected on the direction: ±1/√2 along an
-            // axis, scaled so that a leg at 45° to the direction swings by the full amplitude.
-            let (tx, ty) = (-ly * FRAC_1_SQRT_2, lx * FRAC_1_SQRT_2);
-            share[k] = ((tx * bx + ty * by) / FRAC_1_SQRT_2 + turn).clamp(-1.0, 1.0);
-        }
         for _ in 0..FRAME_SKIP {
-            for (k, sh) in share.iter().enumerate() {
-                let psi = self.phase + if k % 2 == 0 { 0.0 } else { g.pair_offset };
-                let hip = g.hip_amp * sh * psi.cos();
-                let ankle = g.ankle_mid + g.ankle_amp * (psi + g.ankle_lead).sin();
-                let targets = [hip, ankle];
-                for (j, t) in targets.into_iter().enumerate() {
-                    let data = match self.joints[k][j] {
-                        Joint::Impulse(h) => {
-                            self.phys.joints.get_mut(h, false).map(|j| &mut j.data)
-                        }
-                        Joint::Multibody(h) => self
-                            .phys
-                            .multibody
-                            .get_mut(h)
-                            .and_then(|(mb, link)| mb.link_mut(link))
-                            .map(|l| &mut l.joint.data),
-                    };
-                    if let Some(data) = data {
-                        data.set_motor_position(JointAxis::AngX, t as f32, g.kp as f32, kd as f32);
-                    }
-                }
+            // The steering is the gait's feedback, taken anew at every physics step.
+            let (x, y) = self.position();
+            let lateral = -hy * x + hx * y;
+            if settling {
+                self.line = lateral;
             }
-            self.phys.step();
-            self.steps += 1;
-            self.phase = (self.phase + TAU * g.freq * DT) % TAU;
+            let v = self.phys.bodies[self.torso].linvel();
+            let v_lat = -hy * f64::from(v.x) + hx * f64::from(v.y);
+            let bend = (-(lateral - self.line) * g.lateral_gain)
+                .clamp(-g.lateral_max, g.lateral_max)
+                + (-kv * v_lat).clamp(-g.vel_max, g.vel_max);
+            // The walking direction in the world, then in the torso's frame.
+            let (mut ux, mut uy) = (hx - hy * bend, hy + hx * bend);
+            if let Some((px, py)) = blend {
+                ux += px;
+                uy += py;
+            }
+            let n = (ux * ux + uy * uy).sqrt();
+            let yaw = self.yaw();
+            let (c, s) = (yaw.cos(), yaw.sin());
+            let (bx, by) = ((c * ux + s * uy) / n, (-s * ux + c * uy) / n);
+            // A positive common swing share turns the torso counter-clockwise.
+            let err = (yaw - g.yaw_target + PI).rem_euclid(TAU) - PI;
+            let turn = (-g.yaw_gain * err).clamp(-0.5, 0.5);
+            let mut share = [0.0; 4];
+            for (k, &(lx, ly)) in LEGS.iter().enumerate() {
+                // The leg's swing tangent z × leg (unit) projected on the direction: ±1/√2 along
+                // an axis, scaled so that a leg at 45° to the direction swings by the full
+                // amplitude.
+                let (tx, ty) = (-ly * FRAC_1_SQRT_2, lx * FRAC_1_SQRT_2);
+                share[k] = ((tx * bx + ty * by) / FRAC_1_SQRT_2 + turn).clamp(-1.0, 1.0);
+            }
+            for _ in 0..g.substeps {
+                self.substep(&share, kd);
+            }
         }
         let (x, y) = self.position();
         let up = self.up_z();

@@ -131,7 +131,8 @@ fn picture(ant: &Ant, g: &Grid, grid: &[Vec<char>], now: Frame) -> String {
 
 /// Pixels per metre.
 const SCALE: f64 = 24.0;
-/// Seconds of animation per recorded frame (a move is 0.05 s: the animation runs 2.5 times faster).
+/// Seconds of animation per recorded frame (a planar move is 0.05 s, a quadruped's 0.15 s: the
+/// animation runs 2.5 or 7.5 times faster).
 const FRAME_S: f64 = 0.02;
 
 /// Seconds between two of `n` frames in the animated SVG (the trajectory takes `n * FRAME_S`).

@@ -443,17 +443,18 @@ fn the_quadruped_walks_the_four_directions() {
         let (dx, dy) = (q.position().0 - x0, q.position().1 - y0);
         let along = hx * dx + hy * dy;
         let side = (-hy * dx + hx * dy).abs();
-        // About 0.08 m per move (`bench/ant.md`).
-        assert!(along > 1.5, "{h:?}: {along} m along");
+        // 0.11–0.19 m per move (`bench/ant.md`).
+        assert!(along > 10.0, "{h:?}: {along} m along");
         assert!(side < 0.6, "{h:?}: {side} m sideways");
         assert!(!q.flipped());
-        assert_eq!(q.physics_steps(), 120 * 5);
+        assert_eq!(q.physics_steps(), 120 * 5 * 3);
     }
 }
 
-/// The gaits' speed: over 200 moves from a standstill every direction advances more than 0.06 m
-/// per move (about 0.08 measured, `bench/ant.md`). The 1.75 Hz trot it replaced walked 0.023 m
-/// per move and fails this; a gait that regresses towards it fails too.
+/// The gaits' speed: over 200 moves from a standstill every direction advances more than 0.09 m
+/// per move (0.11–0.19 measured, `bench/ant.md`). A move is the artifact's 0.15 s (five physics
+/// steps of 0.03 s): with the 0.05 s move this body had before (five steps of 0.01 s) the same
+/// gait walks about a third as far and fails this, as does the 1.75 Hz trot (0.023 m per 0.05 s).
 #[test]
 fn the_quadruped_gaits_walk_fast() {
     use super::quadruped::{Gait, Quadruped};
@@ -466,7 +467,8 @@ fn the_quadruped_gaits_walk_fast() {
         let (hx, hy) = h.unit();
         let (dx, dy) = (q.position().0 - x0, q.position().1 - y0);
         let per_move = (hx * dx + hy * dy) / 200.0;
-        assert!(per_move > 0.06, "{h:?}: {per_move} m per move");
+        eprintln!("{h:?}: {per_move:.4} m per move");
+        assert!(per_move > 0.09, "{h:?}: {per_move} m per move");
         assert!((-hy * dx + hx * dy).abs() < 1.0, "{h:?}: drift");
         assert!(!q.flipped());
     }
@@ -497,40 +499,13 @@ fn turning_advance(g: super::quadruped::Gait) -> f64 {
 }
 
 /// Turning as a maze program does (left or right every 30 moves), the robot stays upright and
-/// keeps advancing along the heading of the moment by more than 0.045 m per move (about 0.06
-/// measured; the 1.75 Hz trot managed about 0.02).
+/// keeps advancing along the heading of the moment by more than 0.1 m per move (about 0.15
+/// measured, `bench/ant.md`).
 #[test]
 fn the_quadruped_turns_without_flipping() {
     let per_move = turning_advance(super::quadruped::Gait::DEFAULT);
-    assert!(per_move > 0.045, "{per_move} m per move along the heading");
-}
-
-/// `Gait::BRAKING` (stiffer motors, braking and damping after a turn): straight, over 200 moves
-/// from a standstill, it advances farther than the default trot in every direction (about 0.092
-/// against 0.081 m per move measured, `bench/ant.md`); turning every 30 moves as above it stays
-/// upright (its turn fields are exercised) and advances more than 0.045 m per move along the
-/// heading of the moment.
-#[test]
-fn the_braking_trot_walks_faster_and_turns_upright() {
-    use super::quadruped::{Gait, Quadruped};
-    let walk = |g: Gait, h: Heading| {
-        let mut q = Quadruped::new(0.0, 0.0, &[], 5, 1.0, g);
-        let (x0, y0) = q.position();
-        for _ in 0..200 {
-            q.step(h);
-        }
-        assert!(!q.flipped(), "{h:?}");
-        let (hx, hy) = h.unit();
-        (hx * (q.position().0 - x0) + hy * (q.position().1 - y0)) / 200.0
-    };
-    for h in Heading::ALL {
-        let (fast, default) = (walk(Gait::BRAKING, h), walk(Gait::DEFAULT, h));
-        eprintln!("{h:?}: braking {fast:.4}, default {default:.4} m per move");
-        assert!(fast > default, "{h:?}: {fast} against {default} m per move");
-    }
-    let per_move = turning_advance(Gait::BRAKING);
-    eprintln!("braking, turns every 30 moves: {per_move:.4} m per move along the heading");
-    assert!(per_move > 0.045, "{per_move} m per move along the heading");
+    eprintln!("{per_move:.4} m per move along the heading");
+    assert!(per_move > 0.1, "{per_move} m per move along the heading");
 }
 
 /// A quadruped episode is a function of its seed, and a copy taken mid-episode goes on exactly
