@@ -116,6 +116,7 @@ class HookDomain:
         self.r_adr = m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "robot0:r_gripper_finger_joint")]
         self.l_adr = m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "robot0:l_gripper_finger_joint")]
         self.sites = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, n) for n in ("robot0:grip", "object0", "hook")}
+        self.hook_body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "hook")
         self.goal = GOAL.copy()
 
     def reset(self, seed):
@@ -143,6 +144,7 @@ class HookDomain:
         self.grip = d.site_xpos[self.sites["robot0:grip"]].copy()
         self.block = d.site_xpos[self.sites["object0"]].copy()
         self.hook = d.site_xpos[self.sites["hook"]].copy()
+        self.hook_quat = d.xquat[self.hook_body].copy()
         self.fingers = np.array([d.qpos[self.r_adr], d.qpos[self.l_adr]])
 
     def step(self, action):
@@ -302,6 +304,7 @@ class HookEpisode:
         if self.trace is not None:
             self.trace.append({"t": self.steps, "skill": name, "grip": d.grip.round(5).tolist(),
                                "block": d.block.round(5).tolist(), "hook": d.hook.round(5).tolist(),
+                               "hook_quat": d.hook_quat.round(5).tolist(),
                                "fingers": d.fingers.round(5).tolist(),
                                "pred": {p: d.pred(p) for p in PREDICATES}})
 

@@ -15,3 +15,36 @@ def programs() -> Path:
 
 def read(path: Path) -> str:
     return path.read_text(encoding="utf-8")
+
+
+#: The pick-and-place program synthesized with the default gripper until 2026-12-25
+#: (`git log programs/fetch/pickAndPlace.regus`): it opens only after losing the block, never
+#: before its first `moveDown`, so it grasps with the default gripper (open at reset, one close)
+#: and fails every seed with MuJoCo's fingers (closed at reset), as it does in MuJoCo (1 of 300
+#: seeds, bench/fetch.md).
+NEVER_OPENS = """import fetch;
+
+while (not atGoal(block)) {
+    if (belowGripper(block)) {
+        if (inGripper(block)) {
+            if (not grasped(block)) {
+                closeGripper();
+            }
+            if (not inGripper(block)) {
+                if (not belowGripper(block)) {
+                    closeGripper();
+                    moveAbove(block);
+                }
+                openGripper();
+            } else {
+                moveToGoal(block);
+            }
+        } else {
+            moveDown(block);
+        }
+    } else {
+        moveAbove(block);
+    }
+    idle();
+}
+"""

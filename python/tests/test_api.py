@@ -3,7 +3,7 @@
 import pytest
 
 import regusc
-from conftest import read
+from conftest import NEVER_OPENS, read
 
 FIG5B = """
 while (not present(marker)) {
@@ -238,10 +238,10 @@ def test_eval_releases_the_gil(programs):
 
 
 def test_body_selects_the_robot_as_the_cli_does(programs):
-    # `regusc eval ... --body mujoco`: the shipped synthesized pick-and-place program grasps with
-    # the default gripper's one close and never opens first, so it fails MuJoCo's fingers; the
-    # artifact's program opens first and succeeds with both (bench/fetch.md).
-    shipped = regusc.compile(read(programs / "fetch/pickAndPlace.regus"), env="fetch")
+    # `regusc eval ... --body mujoco`: a program that grasps with the default gripper's one close
+    # and never opens fails MuJoCo's fingers; the artifact's program opens first and succeeds with
+    # both (bench/fetch.md).
+    shipped = regusc.compile(NEVER_OPENS, env="fetch")
     artifact = regusc.compile(read(programs / "fetch/artifact/pickAndPlace.regus"), env="fetch")
     seeds = range(8)
     assert shipped.eval("pickAndPlaceNoSlip", seeds=seeds).success_rate == 1.0

@@ -7,6 +7,7 @@ import time
 import pytest
 
 import regusc
+from conftest import NEVER_OPENS
 
 
 def body(source: str) -> str:
@@ -124,13 +125,10 @@ def test_fetch_starts_from_the_artifacts_sketch():
 
 
 def test_body_is_the_robot_the_search_and_the_validation_run_with(programs):
-    # The shipped pick-and-place program as a sketch without holes: it solves the search seeds
-    # with the default gripper, and not with MuJoCo's fingers (closed at reset, two closes to
-    # grasp), which it was not found for; the header names the body, as `regusc synth --body`.
-    text = (programs / "fetch/pickAndPlace.regus").read_text(encoding="utf-8")
-    sketch = "\n".join(
-        line for line in text.splitlines() if not line.strip().startswith(("@pre", "@post", "//"))
-    )
+    # A pick-and-place program that never opens first, as a sketch without holes: it solves the
+    # search seeds with the default gripper, and not with MuJoCo's fingers (closed at reset, two
+    # closes to grasp); the header names the body, as `regusc synth --body`.
+    sketch = NEVER_OPENS
     small = dict(rollouts=1, pops=5, rounds=1, holdout=10, sketch=sketch)
     assert regusc.synth(env="fetch", task="pickAndPlaceNoSlip", **small).found
     mujoco = regusc.synth(env="fetch", task="pickAndPlaceNoSlip", body="mujoco", **small)

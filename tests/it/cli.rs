@@ -1361,9 +1361,10 @@ fn eval_counts_the_episodes_that_violate_an_annotation() {
 
 /// `--body mujoco` gives Fetch MuJoCo's fingers (closed at reset, two closes to grasp, the soft
 /// pads' creep) for `eval`: the artifact's program, which opens before it grasps, still succeeds,
-/// while the shipped synthesized pick-and-place program, found with the default gripper (open at
-/// reset, one close to grasp) and never opening before its first `moveDown`, fails every seed,
-/// as it does in MuJoCo (1 of 300, `bench/fetch.md`). An unknown body is a diagnostic.
+/// while the pick-and-place program synthesized with the default gripper until 2026-12-25, which
+/// never opens before its first `moveDown` (the default gripper is open at reset and grasps with
+/// one close), fails every seed, as it does in MuJoCo (1 of 300, `bench/fetch.md`). An unknown
+/// body is a diagnostic.
 #[test]
 fn fetchs_mujoco_gripper_through_the_binary() {
     use crate::support::{regusc, regusc_json};
@@ -1374,7 +1375,13 @@ fn fetchs_mujoco_gripper_through_the_binary() {
         args
     }
     let artifact = "programs/fetch/artifact/pickAndPlace.regus";
-    let shipped = "programs/fetch/pickAndPlace.regus";
+    let dir = scratch("fetch-body");
+    let never_path = write(
+        &dir,
+        "never-opens.regus",
+        "import fetch;\n\nwhile (not atGoal(block)) {\n    if (belowGripper(block)) {\n        if (inGripper(block)) {\n            if (not grasped(block)) {\n                closeGripper();\n            }\n            if (not inGripper(block)) {\n                if (not belowGripper(block)) {\n                    closeGripper();\n                    moveAbove(block);\n                }\n                openGripper();\n            } else {\n                moveToGoal(block);\n            }\n        } else {\n            moveDown(block);\n        }\n    } else {\n        moveAbove(block);\n    }\n    idle();\n}\n",
+    );
+    let never = never_path.as_str();
     let eval = |prog: &str, body: Option<&str>| -> f64 {
         let args = vec![
             "eval",
@@ -1393,16 +1400,15 @@ fn fetchs_mujoco_gripper_through_the_binary() {
             .expect("success_rate")
     };
     assert!(eval(artifact, Some("mujoco")) >= 0.75);
-    assert!(eval(shipped, None) >= 0.75);
-    assert_eq!(eval(shipped, Some("rapier")), eval(shipped, None));
-    assert_eq!(eval(shipped, Some("mujoco")), 0.0);
+    assert!(eval(never, None) >= 0.75);
+    assert_eq!(eval(never, Some("rapier")), eval(never, None));
+    assert_eq!(eval(never, Some("mujoco")), 0.0);
     let out = regusc(&["eval", artifact, "--env", "fetch", "--body", "mujo"]);
     assert_eq!(out.status.code(), Some(2));
     let err = stderr(&out);
     assert!(err.contains("mujoco") && err.contains("rapier"), "{err}");
 
     // A world file's `body` line picks the gripper too, and `--body` overrides it.
-    let dir = scratch("fetch-body");
     let world = regusc(&[
         "world",
         "--env",
@@ -1419,7 +1425,7 @@ fn fetchs_mujoco_gripper_through_the_binary() {
     let mujoco = write(&dir, "mujoco.world", &format!("{text}body mujoco\n"));
     let end = |world: &str, body: Option<&str>| -> String {
         let args = vec![
-            "run", shipped, "--env", "fetch", "--world", world, "--format", "json",
+            "run", never, "--env", "fetch", "--world", world, "--format", "json",
         ];
         regusc_json(&body_args(args, body))["terminated_by"]
             .as_str()
@@ -1431,7 +1437,7 @@ fn fetchs_mujoco_gripper_through_the_binary() {
     assert_eq!(end(&mujoco, Some("rapier")), "goal");
     assert_eq!(end(&plain, Some("mujoco")), "fuel");
     let bad = write(&dir, "bad.world", &format!("{text}body gripper\n"));
-    let out = regusc(&["run", shipped, "--env", "fetch", "--world", &bad]);
+    let out = regusc(&["run", never, "--env", "fetch", "--world", &bad]);
     assert_eq!(out.status.code(), Some(1));
     let err = stderr(&out);
     assert!(

@@ -82,12 +82,19 @@ const PAD_ABOVE_GRIP: f64 = 0.02;
 const TIP_BELOW_GRIP: f64 = PAD_HALF[2] - PAD_ABOVE_GRIP;
 /// The pad's inner face is this far from the grip site's centre line at joint position 0.
 const FACE_AT_ZERO: f64 = 0.0009;
-/// Where the palm may go: the arm's reach (the hook task's block at x ≥ 1.75 is beyond it) and no
-/// lower than the fingertips touching the table.
+/// Where the palm may go: the arm's reach (the hook task's block at x ≥ 1.75 is beyond it) and,
+/// over the table, no lower than the fingertips touching it (`Scene::reach_floor`; beside the
+/// table, no lower than the fingertips touching the floor).
 pub const REACH: ([f64; 3], [f64; 3]) = (
     [1.0, 0.2, TABLE_TOP + TIP_BELOW_GRIP + 0.0005],
     [1.65, 1.3, 1.0],
 );
+/// The floor's top.
+const FLOOR_TOP: f64 = 0.0;
+/// How far from the grip site's centre line the pads reach across the table's edge: in x a
+/// pad's half length, in y the widest opening plus a pad's half thickness, each with 5 mm to
+/// spare.
+const PAD_FOOTPRINT: [f64; 2] = [PAD_HALF[0] + 0.005, CTRL_MAX + PAD_HALF[1] + 0.005];
 /// Friction of every surface (MuJoCo's default sliding friction).
 const FRICTION: f64 = 1.0;
 /// The contact springs' natural frequency (Hz): stiffer than rapier's default 30 Hz, so that the
@@ -243,6 +250,8 @@ pub struct Scene {
     block: RigidBodyHandle,
     hook: Option<RigidBodyHandle>,
     gripper: Gripper,
+    /// The table's centre and half extents.
+    table: (V3, V3),
     /// The `mujoco` gripper's pad–block creep.
     soft: SoftPads,
     /// The `mujoco` gripper: each finger's slide velocity as MuJoCo's finger (link and armature)
@@ -318,7 +327,7 @@ impl Scene {
             fixed(&mut phys, c, h);
         }
 
-        let grip = clamp_reach(layout.gripper);
+        let grip = clamp_reach(layout.gripper, layout.table);
         let palm = phys.bodies.insert(
             RigidBodyBuilder::dynamic()
                 .translation(v(grip))
@@ -449,6 +458,7 @@ impl Scene {
             block,
             hook,
             gripper,
+            table: layout.table,
             soft: SoftPads {
                 block: block_collider,
                 pads: pad_colliders,
@@ -467,7 +477,10 @@ impl Scene {
     /// One env step with `action` (clipped to [−1, 1]): 20 substeps of 2 ms.
     pub fn step(&mut self, action: [f64; 4]) {
         let a = action.map(|x| x.clamp(-1.0, 1.0));
-        let target = clamp_reach(self.grip() + V3::new(a[0], a[1], a[2]) * MAX_MOVE);
+        let target = clamp_reach(
+            self.grip() + V3::new(a[0], a[1], a[2]) * MAX_MOVE,
+            self.table,
+        );
         let mass = PALM_MASS + 2.0 * FINGER_MASS;
         let ctrl = [0, 1].map(|k| (self.finger(k) + a[3]).clamp(0.0, CTRL_MAX));
         for (k, &c) in ctrl.iter().enumerate() {
@@ -638,14 +651,21 @@ impl Scene {
     }
 }
 
-/// `p` moved into the palm's reach.
-fn clamp_reach(p: V3) -> V3 {
+/// `p` moved into the palm's reach over a table of centre and half extents `table`: the
+/// fingertips stay above the table where the pads would be over it, above the floor elsewhere
+/// (the hook's handle is grasped beside the table's near edge, as in MuJoCo, where the grip site
+/// goes down to 0.408 there).
+fn clamp_reach(p: V3, table: (V3, V3)) -> V3 {
     let (lo, hi) = REACH;
-    V3::new(
-        p.x.clamp(lo[0], hi[0]),
-        p.y.clamp(lo[1], hi[1]),
-        p.z.clamp(lo[2], hi[2]),
-    )
+    let (x, y) = (p.x.clamp(lo[0], hi[0]), p.y.clamp(lo[1], hi[1]));
+    let (c, h) = table;
+    let over = (x - c.x).abs() < h.x + PAD_FOOTPRINT[0] && (y - c.y).abs() < h.y + PAD_FOOTPRINT[1];
+    let floor = if over {
+        lo[2]
+    } else {
+        FLOOR_TOP + TIP_BELOW_GRIP + 0.0005
+    };
+    V3::new(x, y, p.z.clamp(floor, hi[2]))
 }
 
 /// Pad geometry, for pictures: half extents, and the centre's height above the grip site.
@@ -726,5 +746,30 @@ mod tests {
             "dropped: {:?}",
             s.block()
         );
+    }
+
+    /// Pushed down, the grip stops with the fingertips on the table where there is a table under
+    /// the pads, and goes lower beside it (the hook's handle is grasped 5 cm beside the table's
+    /// near edge, where MuJoCo's grip site goes down to 0.408).
+    #[test]
+    fn the_grip_goes_below_the_tables_top_only_beside_the_table() {
+        let lowest = |x: f64| {
+            let mut l = layout();
+            l.gripper = V3::new(x, 0.75, 0.5);
+            l.block = V3::new(1.45, 0.95, TABLE_TOP + BLOCK_HALF);
+            let mut s = Scene::new(&l);
+            for _ in 0..20 {
+                s.step([0.0, 0.0, -1.0, 1.0]);
+            }
+            s.grip().z
+        };
+        // The table spans x 1.05–1.55: over it at 1.3, beside it at 1.0.
+        let over = lowest(1.3);
+        assert!(
+            over > TABLE_TOP + TIP_BELOW_GRIP && over < TABLE_TOP + TIP_BELOW_GRIP + 0.005,
+            "over the table: {over}"
+        );
+        let beside = lowest(1.0);
+        assert!(beside < TABLE_TOP, "beside the table: {beside}");
     }
 }
