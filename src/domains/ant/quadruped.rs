@@ -44,8 +44,9 @@
 //!   the run as a failure.
 //!
 //! A state is `Clone` (a clone starts a fresh `PhysicsPipeline`, a workspace) and a run is a pure
-//! function of its start, its seed and its commands (`enhanced-determinism`). A step allocates
-//! nothing.
+//! function of its start, its seed and its commands (`enhanced-determinism`). The gait
+//! controller allocates nothing; rapier3d's `PhysicsPipeline::step` allocates about 10 times a
+//! rapier step (`bench/ant.md`).
 
 use super::maze::{Heading, Rect};
 use crate::domains::physics3d::Physics;
