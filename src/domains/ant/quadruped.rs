@@ -508,7 +508,7 @@ impl Quadruped {
         }
     }
 
-    /// One rapier step of `DT / SUBSTEPS` seconds: the gait's joint targets at its phase, with
+    /// One rapier step of `DT / Gait::substeps` seconds: the gait's joint targets at its phase, with
     /// each leg's swing share `share` and the motors' damping `kd`.
     fn substep(&mut self, share: &[f64; 4], kd: f64) {
         let g = self.gait;

@@ -92,8 +92,9 @@ pub const REACH: ([f64; 3], [f64; 3]) = (
 /// The floor's top.
 const FLOOR_TOP: f64 = 0.0;
 /// How far from the grip site's centre line the pads reach across the table's edge: in x a
-/// pad's half length, in y the widest opening plus a pad's half thickness, each with 5 mm to
-/// spare.
+/// pad's half length, in y the finger actuators' control range (not the fingers' 0.05 m range:
+/// a known over-estimate, left so that the shipped programs' figures stand) plus a pad's half
+/// thickness, each with 5 mm to spare.
 const PAD_FOOTPRINT: [f64; 2] = [PAD_HALF[0] + 0.005, CTRL_MAX + PAD_HALF[1] + 0.005];
 /// Friction of every surface (MuJoCo's default sliding friction).
 const FRICTION: f64 = 1.0;
